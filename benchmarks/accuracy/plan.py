@@ -13,13 +13,15 @@ Pareto plot and the quantity whose convergence order is fitted.
 
 # The schemes, named by what they set: kernels at two or three neighbour
 # numbers (resolution_eta), and around one of them the viscosity and
-# conduction settings, plus SWIFT's minimal-SPH configuration.  Every
+# conduction settings, plus SWIFT's minimal-SPH configuration, all starting
+# from glasses, and the shipped scheme started from lattices.  Every
 # scheme sets all the keys below, so a result stays valid when the shipped
 # defaults change; SHIPPED names the scheme that equals swiftsph's
 # defaults (parameter_table.c), the one the targets are judged on.
 BASE = {"SPH:kernel": "cubic_spline", "SPH:resolution_eta": 1.2348,
         "SPH:viscosity_switch": "morris_monaghan", "SPH:viscosity_alpha": 0.8,
-        "SPH:viscosity_alpha_max": 2.0, "SPH:diffusion_alpha": 0.1}
+        "SPH:viscosity_alpha_max": 2.0, "SPH:diffusion_alpha": 0.1,
+        "Scene:arrangement": "glass"}
 KERNELS = {"cubic": "cubic_spline", "quintic": "quintic_spline",
            "wendland-c2": "wendland_c2", "wendland-c4": "wendland_c4"}
 
@@ -45,7 +47,9 @@ SCHEMES = dict(
      scheme("cubic-1.4-conduction-1", SPH__resolution_eta=1.4,
             SPH__diffusion_alpha=1.0),
      scheme("swift-minimal", SPH__viscosity_switch="constant",
-            SPH__diffusion_alpha=0.0)])
+            SPH__diffusion_alpha=0.0),
+     scheme("wendland-c2-1.4-lattice", SPH__kernel="wendland_c2",
+            SPH__resolution_eta=1.4, Scene__arrangement="lattice")])
 
 SHIPPED = "wendland-c2-1.4"
 # Schemes whose kernel pairs at that neighbour number (a uniform box at
@@ -56,7 +60,8 @@ PAIRING = {name for name, params in SCHEMES.items()
            if params["SPH:kernel"] == "cubic_spline"
            and params["SPH:resolution_eta"] >= 1.4}
 ALL = list(SCHEMES)
-FEW = ["wendland-c2-1.4", "cubic-1.2348", "swift-minimal"]
+FEW = ["wendland-c2-1.4", "cubic-1.2348", "swift-minimal",
+       "wendland-c2-1.4-lattice"]
 # The schemes that also run at the scenes' convergence resolutions: the
 # shipped one and its closest rival.
 CONVERGE = ["wendland-c2-1.4", "cubic-1.2348"]
@@ -92,7 +97,7 @@ SCENES = {
         "metrics": [("L1_vphi", "abs", None)],
         "energy_bound": 2e-3},
     "kelvin-helmholtz": {
-        "resolutions": [16, 24, 32], "quick": [16],
+        "resolutions": [16, 24, 32], "convergence": [64], "quick": [16],
         "schemes": FEW,
         "params": {"TimeIntegration:time_end": 1.5},
         "metrics": [("growth_rate_rel_error", "abs", 0.20)],

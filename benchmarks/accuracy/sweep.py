@@ -11,8 +11,8 @@ but the last.  --scenes and --schemes choose what runs; accuracy.csv gets
 one row per metric of every run of the plan that has a result (of this
 sweep or an earlier one with the same options):
 
-  scene,scheme,kernel,eta,viscosity,diffusion,resolution,particles,
-  threads,wall_s,steps,metric,value,error,target
+  scene,scheme,kernel,eta,viscosity,diffusion,arrangement,resolution,
+  particles,threads,wall_s,steps,metric,value,error,target
 
 with `error` from the value as plan.py defines it.  Besides the scene's
 metrics every run has energy_error (target: the scene's bound) and
@@ -37,7 +37,7 @@ import plan
 HERE = os.path.dirname(os.path.abspath(__file__))
 ANALYSIS = os.path.join(HERE, "..", "..", "swiftsph", "analysis")
 COLUMNS = ["scene", "scheme", "kernel", "eta", "viscosity", "diffusion",
-           "resolution", "particles", "threads", "wall_s", "steps", "metric",
+           "arrangement", "resolution", "particles", "threads", "wall_s", "steps", "metric",
            "value", "error", "target"]
 
 
@@ -171,7 +171,8 @@ def rows_of(scene, scheme, n, threads, result):
     base = {"scene": scene, "scheme": scheme, "kernel": params["SPH:kernel"],
             "eta": params["SPH:resolution_eta"],
             "viscosity": params["SPH:viscosity_switch"],
-            "diffusion": params["SPH:diffusion_alpha"], "resolution": n,
+            "diffusion": params["SPH:diffusion_alpha"],
+            "arrangement": params["Scene:arrangement"], "resolution": n,
             "particles": result["particles"], "threads": threads,
             "wall_s": f"{result['wall_s']:.3f}", "steps": result["steps"]}
     if "refused" in result:

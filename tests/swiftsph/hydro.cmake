@@ -12,5 +12,6 @@ endfunction()
 
 sph_add_physics_test(test_interactions)
 sph_add_physics_test(test_lattice_density)
+sph_add_physics_test(test_glass)
 sph_add_physics_test(test_conservation)
 sph_add_physics_test(test_threads)

@@ -88,6 +88,7 @@ void phys_hydro_defaults(struct hydro_props *hp, const char *kernel) {
   memset(hp, 0, sizeof *hp);
   if (kernel_from_name(kernel, &hp->kernel, &err)) die("kernel", err.msg);
   hp->eta = sph(p, "resolution_eta");
+  hp->density_bias = (float)kernel_density_bias(&hp->kernel, hp->eta);
   hp->h_tolerance = sph(p, "h_tolerance");
   hp->max_ghost_iterations = (int)params_int(p, "SPH:max_ghost_iterations");
   hp->h_max = sph(p, "h_max");

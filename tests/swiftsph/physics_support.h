@@ -19,7 +19,7 @@
 
 #include "app/app.h"
 #include "engine/engine.h"
-#include "scenes/lattice.h"
+#include "scenes/placement.h"
 
 /* Counts a failure (printing file:line and the formatted reason) unless
  * ok; returns ok. */
@@ -90,7 +90,7 @@ void phys_scene_stop(struct app_run *run);
 /* A malloc'ed copy of the space's particles ordered by id. */
 struct part *phys_parts_by_id(const struct space *s);
 
-/* Uniform random numbers in [lo, hi) from scenes/lattice.h's generator. */
+/* Uniform random numbers in [lo, hi) from scenes/placement.h's generator. */
 double phys_uniform(struct rng *r, double lo, double hi);
 
 #endif

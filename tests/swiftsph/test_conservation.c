@@ -19,11 +19,13 @@
  *    2.5 when the step halves, which second order (4) passes and first
  *    order (2) or an O(1) error such as a missed or one-sided pair
  *    interaction fails.  Measured ratios 3.6 (energy) and 3.2 (momentum).
- *    These runs use the cubic spline at eta 1.2348, the scheme the bounds
- *    were measured with: with the default Wendland C2 at eta 1.4 the
- *    energy ratio is 3.3 but the momentum ratio 1.9 (fine run 1.55e-5,
- *    coarse 3.0e-5, bins 48..50 and 49..51) - not understood yet, an open
- *    point of the accuracy issue, so not hidden in a looser bound here.
+ *    These runs use the cubic spline at eta 1.2348 on the perturbed
+ *    lattice, the set-up the bounds were measured with: with the default
+ *    Wendland C2 at eta 1.4 the energy ratio is 3.3 but the momentum ratio
+ *    1.9 (fine run 1.55e-5, coarse 3.0e-5, bins 48..50 and 49..51), and
+ *    the cubic spline from the default glass gives 2.25 (2.0e-5, 4.6e-5) -
+ *    not understood yet, an open point of the accuracy issue, so not
+ *    hidden in a looser bound here.
  * 3. Global steps (dt_max 1e-3 below every CFL step, ~200 steps): every
  *    pair's action and reaction are then equal and applied over the same
  *    step, so momentum is conserved to float rounding.  Each of the 2 kicks
@@ -72,9 +74,9 @@ static struct run_result run_uniform(const char *cfl, const char *dt_max) {
   const char *overrides[] = {
       "Scene:resolution:12", "Scene:velocity_dispersion:1",
       "TimeIntegration:time_end:0.2", "SPH:kernel:cubic_spline",
-      "SPH:resolution_eta:1.2348", cfl, dt_max};
+      "SPH:resolution_eta:1.2348", "Scene:arrangement:lattice", cfl, dt_max};
   struct app_run run;
-  phys_scene_start(&run, "uniform", 1, overrides, 7);
+  phys_scene_start(&run, "uniform", 1, overrides, 8);
   struct engine *e = &run.engine;
   double p0[3], p[3];
   const double E0 = total_energy(e, p0), P = momentum_scale(&e->space);

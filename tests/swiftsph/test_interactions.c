@@ -184,7 +184,8 @@ static void add_pair(const struct hydro_props *hp, const struct part *pi,
 }
 
 /* Every pair (i, j); j = i only for the density's self term, which the
- * loops compute at dx = 0 exactly. */
+ * loops compute at dx = 0 exactly (and hydro_end_density then reduces by
+ * the kernel's density bias). */
 static void brute_force(const struct hydro_props *hp, const struct space *s,
                         size_t i, struct reference *ref) {
   const struct part *pi = &s->parts[i];
@@ -198,7 +199,8 @@ static void brute_force(const struct hydro_props *hp, const struct space *s,
     const float R = 1.01f * hp->kernel.gamma * fmaxf(pi->h, pj->h);
     if (fabsf(dx[0]) > R || fabsf(dx[1]) > R || fabsf(dx[2]) > R) continue;
     if (j == i) {
-      const struct terms t = pair_terms(hp, pi, pj, dx);
+      struct terms t = pair_terms(hp, pi, pj, dx);
+      t.f[RHO] *= 1 - hp->density_bias; /* hydro.c removes this part of it */
       for (int f = 0; f < FIELDS; f++) ref->sum[f] += t.f[f];
       for (int f = 0; f < FIELDS; f++) ref->abs[f] += fabs(t.f[f]);
     } else {

@@ -13,8 +13,9 @@
  *    F' = 3 n h^2 + n' h^3 ~ 3 eta^3 / h on a lattice (n' ~ 0), that leaves
  *    |F| / eta^3 <= 3 h_tolerance, plus the second-order Newton remainder
  *    of order (dh/h)^2 <= h_tolerance: the bound is 4 h_tolerance.
- * 2. rho equals the double-precision lattice sum at the particle's h to
- *    1e-5 + h_tolerance.  A float sum of <= ~500 positive terms is
+ * 2. rho equals the double-precision lattice sum at the particle's h, less
+ *    the kernel's density bias (kernel_density_bias: a fraction of the
+ *    self-contribution, measured on glasses), to 1e-5 + h_tolerance.  A float sum of <= ~500 positive terms is
  *    typically within sqrt(n) u = 1.3e-6 (1e-5 leaves a factor 8); the
  *    ghost's last step, taken when (dh/h)^2 <= h_tolerance with the sums
  *    extrapolated to first order (hydro/ghost.c), adds the remainder
@@ -22,7 +23,9 @@
  *    h^2 rho'' / rho stays below ~2 as lattice shells enter the support.
  *    (Measured: <= 3e-6 when every step recomputes the sums, 7.6e-5 for
  *    the cubic spline at eta 1.2348 with the extrapolated step.)
- * 3. |rho - 1| is below what the kernel can reach on a lattice.  At
+ * 3. |rho - 1|, with the density bias added back (the bias is measured on
+ *    glasses, the aliasing below is the lattice's), is below what the
+ *    kernel can reach on a lattice.  At
  *    eta = 2.0 every kernel reaches 1e-3 (docs/swiftsph/kernels.md: all do
  *    for eta >= 1.94).  At SWIFT's default eta = 1.2348 only the quartic
  *    and quintic splines do: the others alias the lattice (the Fourier
@@ -37,7 +40,7 @@
 #include <stdlib.h>
 
 #include "physics_support.h"
-#include "scenes/lattice.h"
+#include "scenes/placement.h"
 
 #define RHO_ROUNDING 1e-5
 
@@ -73,6 +76,13 @@ static double lattice_number_density(const struct kernel *k, double h) {
   return sum;
 }
 
+/* A particle's own contribution W(0, h) to the unit-mass density. */
+static double self_density(const struct kernel *k, double h) {
+  float w, dw;
+  kernel_eval(k, 0.0f, &w, &dw);
+  return w / pow(k->gamma * h, 3);
+}
+
 /* A lattice of side n (spacing 1, unit masses) with h = eta (1 +- 10%). */
 static struct scene_particles make_lattice(int n, double eta) {
   struct scene_particles sp = {.periodic = 1};
@@ -97,6 +107,7 @@ static void check_kernel(const char *kernel, double eta, double rho_bound) {
   struct hydro_props hp;
   phys_hydro_defaults(&hp, kernel);
   hp.eta = (float)eta;
+  hp.density_bias = (float)kernel_density_bias(&hp.kernel, eta);
   const int n = (int)ceil(3 * 1.1 * hp.kernel.gamma * 1.1 * eta) + 1;
   struct scene_particles sp = make_lattice(n, eta);
   struct engine e;
@@ -110,14 +121,15 @@ static void check_kernel(const char *kernel, double eta, double rho_bound) {
          e.ghost.redone);
   struct phys_worst F = phys_worst_make("|F|/eta^3"),
                     sum = phys_worst_make("rho - lattice sum"),
-                    truth = phys_worst_make("rho - 1");
+                    truth = phys_worst_make("raw rho - 1");
   const double eta3 = eta * eta * eta;
   for (size_t i = 0; i < sp.count; i++) {
     const struct part *p = &e.space.parts[i];
     const double nsum = lattice_number_density(&hp.kernel, p->h);
+    const double rho = nsum - hp.density_bias * self_density(&hp.kernel, p->h);
     phys_worst_add(&F, nsum * pow(p->h, 3), eta3, eta3, p->id);
-    phys_worst_add(&sum, p->rho, nsum, nsum, p->id);
-    phys_worst_add(&truth, p->rho, 1.0, 1.0, p->id);
+    phys_worst_add(&sum, p->rho, rho, rho, p->id);
+    phys_worst_add(&truth, p->rho + (nsum - rho), 1.0, 1.0, p->id);
   }
   phys_worst_check(&F, 4 * hp.h_tolerance);
   phys_worst_check(&sum, RHO_ROUNDING + hp.h_tolerance);

@@ -131,9 +131,15 @@ static const struct param_spec table[] = {
      "particles per box side (per unit length for sod's dense side: 2n)"},
     {"Scene:seed", PARAM_INT, "1", 0, 1LL << 40, NULL,
      "seed of the scene's random numbers"},
+    /* A glass, not a lattice: a lattice stretched by a flow biases the
+     * kernel-gradient sums (the sod plateau's error stays at 0.015 at every
+     * resolution) and reorders under shear (the Kelvin-Helmholtz mode grows
+     * at 0.55 instead of 1.8 at n = 64); docs/swiftsph/scenes.md. */
+    {"Scene:arrangement", PARAM_STRING, "glass", ANY, "lattice|glass",
+     "how the scenes place particles: a cubic lattice, or a glass relaxed "
+     "with SPH:kernel"},
     {"Scene:perturbation", PARAM_DOUBLE, "0", 0, 0.5, NULL,
-     "lattice scenes: random shift of each particle, up to +- this many "
-     "lattice spacings per axis"},
+     "random shift of each particle, up to +- this many spacings per axis"},
     {"Scene:velocity_dispersion", PARAM_DOUBLE, "0.1", NON_NEGATIVE, NULL,
      "uniform: rms velocity per axis [sound speeds]"},
     {"Scene:energy", PARAM_DOUBLE, "1", POSITIVE, NULL,

@@ -60,6 +60,7 @@ static int hydro_from_params(const struct params *p, const struct unit_system *u
                              struct hydro_props *hp, struct sph_error *e) {
   if (kernel_from_name(params_string(p, "SPH:kernel"), &hp->kernel, e)) return -1;
   hp->eta = (float)params_double(p, "SPH:resolution_eta");
+  hp->density_bias = (float)kernel_density_bias(&hp->kernel, hp->eta);
   hp->h_tolerance = (float)params_double(p, "SPH:h_tolerance");
   hp->max_ghost_iterations = (int)params_int(p, "SPH:max_ghost_iterations");
   hp->h_max = (float)fmin(params_double(p, "SPH:h_max"), 1e30);

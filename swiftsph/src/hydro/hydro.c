@@ -67,8 +67,21 @@ static float advance_viscosity(const struct hydro_props *hp,
   return (float)fmin(fmax(a, hp->alpha_visc_min), hp->alpha_visc_max);
 }
 
+/* Removes the over-counted part of the self-contribution from rho
+ * (kernel_density_bias); since m W(0, h) falls as h^-3, rho_dh gains
+ * 3 / h times what rho loses. */
+static void remove_density_bias(const struct hydro_props *hp, struct part *p) {
+  float w0, dw;
+  kernel_eval(&hp->kernel, 0.f, &w0, &dw);
+  const float H = hp->kernel.gamma * p->h;
+  const float excess = hp->density_bias * p->mass * w0 / (H * H * H);
+  p->rho -= excess;
+  p->rho_dh += 3.f * excess / p->h;
+}
+
 void hydro_end_density(const struct hydro_props *hp, struct part *p,
                        double dt) {
+  remove_density_bias(hp, p);
   const float rho_inv = 1.f / p->rho;
   /* Price (2012) eq. 103: Omega = 1 + h/(3 rho) d rho/dh */
   const float omega = 1.f + p->h * p->rho_dh * rho_inv / 3.f;

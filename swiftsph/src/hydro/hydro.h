@@ -27,7 +27,8 @@ void hydro_drift(const struct hydro_props *hp, struct part *p,
 void hydro_h_equation(const struct hydro_props *hp, const struct part *p,
                       double *F, double *dF_dh);
 
-/* Turns the density sums at the converged h into rho, the grad-h factor,
+/* Turns the density sums at the converged h into rho (less the kernel's
+ * density bias, hydro_props.density_bias), the grad-h factor,
  * velocity divergence, Balsara switch, pressure and sound speed, and
  * advances the time-dependent viscosity over dt (the particle's last step),
  * then zeroes the force results. */

@@ -16,6 +16,8 @@ enum viscosity_switch { VISCOSITY_CONSTANT, VISCOSITY_MORRIS_MONAGHAN };
 struct hydro_props {
   struct kernel kernel;
   float eta;                /* resolution_eta: h = eta (m/rho)^(1/3) */
+  float density_bias;       /* kernel_density_bias(kernel, eta): the part of
+                               the self-contribution removed from rho */
   float h_tolerance;        /* relative tolerance of the ghost's h solve */
   int max_ghost_iterations; /* Newton-Raphson steps before a particle is
                                declared unconverged (it keeps its last h) */

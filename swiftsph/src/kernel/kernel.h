@@ -65,6 +65,16 @@ const char *kernel_names(void);
  * length is h = eta (m / rho)^(1/3).  eta should be positive. */
 double kernel_neighbour_number(const struct kernel *k, double eta);
 
+/* The fraction eps of a particle's own contribution m W(0, h) by which the
+ * SPH density sum over-estimates the density of a glass - the arrangement
+ * that particles of a settled flow take - at this kernel and eta: rho_i =
+ * sum_j m_j W(r_ij, h_i) is, on average, (1 + eps m W(0, h) / rho) times
+ * the true density (Dehnen & Aly 2012, sec. 2.5).  Measured values
+ * (kernel/density_bias.c) linearly interpolated in eta over 1 <= eta <= 3
+ * and held constant beyond; 0.045 for Wendland C2 at eta 1.4, a density
+ * excess of 0.76%. */
+double kernel_density_bias(const struct kernel *k, double eta);
+
 /* Sets *w = w(u) and *dw_du = dw/du at u = r / H >= 0.  Both are exactly 0
  * for u >= 1 (and for a NaN u).  u must not be negative: it is a distance
  * ratio, and a negative one would index before the table.  The self

@@ -1,7 +1,7 @@
 /* hard_scenes.c - initial conditions of the "hard cases" scenes.
  *
  * All are periodic boxes of gamma = SPH:adiabatic_index gas built from
- * lattices (lattice.c); docs/swiftsph/scenes.md gives the references.
+ * lattices or glasses (placement.c); docs/swiftsph/scenes.md gives the references.
  *
  * noh: Noh (1987) implosion - box NOH_BOX^3, rho 1, P 1e-6, v = -r_hat
  *   towards the box centre; n^3 particles (n = Scene:resolution).
@@ -10,21 +10,22 @@
  *   1 x 1 x SLAB_LAYERS/n of n x n x SLAB_LAYERS particles.
  * kelvin-helmholtz: McNally, Lyra & Passy (2012) smooth shear layers: rho 1
  *   / 2, v_x +-0.5, ramps of width L = 0.025, v_y = 0.01 sin(4 pi x), P 2.5.
- *   Equal-mass particles: a light lattice of spacing 1/n in 0.25 < |y-0.5|,
- *   a dense one (spacing ~ 2^(-1/3)/n) in |y-0.5| < 0.25, then every y is
+ *   Equal-mass particles: light gas of spacing 1/n in 0.25 < |y-0.5|,
+ *   dense gas (spacing ~ 2^(-1/3)/n) in |y-0.5| < 0.25, then every y is
  *   moved so that the mass below it follows the smooth profile (the
  *   inverse of the cumulative mass, found by bisection).
  * square: Saitoh & Makino (2013) / Hopkins (2013) - rho 4 in |x-0.5|,
  *   |y-0.5| < 0.25, rho 1 around it, P 2.5, all moving at Scene:bulk_velocity
- *   in x; equal-mass particles on a light lattice of spacing 1/n with the
- *   square cut out and a denser lattice inside it.
+ *   in x; equal-mass particles: light gas of spacing 1/n with the square
+ *   cut out and denser gas inside it.
  * high-mach-sod: Toro (2009) test 3 (table 4.1; the left half of Woodward
  *   & Colella's 1984 blast wave) in the sod scene's tube: rho 1 | 1,
  *   P 1000 | 0.01, interfaces at x = 1 and x = 0, 2n x n x n particles on
  *   each side.
- * A lattice of a density other than the light one can rarely match it in
- * mass per particle exactly (the spacing ratio is 2^(1/3) or 4^(1/3)):
- * dense_lattice picks counts that trade density error against anisotropy
+ * Scene:arrangement places each region's particles on a lattice or in a
+ * glass.  A lattice of a density other than the light one can rarely match
+ * it in mass per particle exactly (the spacing ratio is 2^(1/3) or 4^(1/3)):
+ * dense_counts picks counts that trade density error against anisotropy
  * (within 2% and 11% for resolutions 16 to 128), and the pressures use
  * the density actually built, so the equilibrium is exact. */
 #include "scenes/hard_scenes.h"
@@ -33,7 +34,7 @@
 #include <stdlib.h>
 
 #include "params/params.h"
-#include "scenes/lattice.h"
+#include "scenes/placement.h"
 
 #define PI 3.14159265358979323846
 
@@ -99,28 +100,26 @@ static void dense_counts(const double size[3], double rho, double m,
       }
 }
 
-/* Appends the lattice of dense_counts; *rho_built is its density. */
-static int dense_lattice(struct scene_particles *out, const double lo[3],
-                         const double size[3], double rho, double m,
-                         int same_xy, const struct params *p,
-                         double *rho_built, struct sph_error *e) {
+/* Appends the region of dense_counts; *rho_built is its density. */
+static int dense_region(struct scene_particles *out, const double lo[3],
+                        const double size[3], double rho, double m,
+                        int same_xy, struct arrangement *a,
+                        double *rho_built, struct sph_error *e) {
   int c[3];
-  struct rng r = {1};
   dense_counts(size, rho, m, same_xy, c);
   *rho_built = (double)c[0] * c[1] * c[2] * m / (size[0] * size[1] * size[2]);
-  return lattice_append(out, lo, size, c, m, scene_eta(p),
-                        scene_perturbation(p), &r, e);
+  return region_append(out, lo, size, c, m, a, e);
 }
 
 int build_noh(const struct params *p, struct scene_particles *out,
               struct sph_error *e) {
   int n = resolution(p, 1, "noh", e);
-  struct rng r = {1};
+  struct arrangement a;
   const double lo[3] = {0, 0, 0}, size[3] = {NOH_BOX, NOH_BOX, NOH_BOX};
   const int counts[3] = {n, n, n};
   box(out, NOH_BOX, NOH_BOX, NOH_BOX);
-  if (lattice_append(out, lo, size, counts, pow(NOH_BOX / n, 3), scene_eta(p),
-                     scene_perturbation(p), &r, e))
+  if (scene_arrangement(p, 1, &a, e) ||
+      region_append(out, lo, size, counts, pow(NOH_BOX / n, 3), &a, e))
     return -1;
   set_pressure(out, 0, 1e-6, 1, scene_gamma(p));
   for (size_t i = 0; i < out->count; i++) {
@@ -152,13 +151,13 @@ static void gresho_state(double r, double *v_phi, double *P) {
 int build_gresho(const struct params *p, struct scene_particles *out,
                  struct sph_error *e) {
   int n = resolution(p, 1, "gresho", e);
-  struct rng r = {1};
+  struct arrangement a;
   double thick = (double)SLAB_LAYERS / n, g = scene_gamma(p);
   const double lo[3] = {0, 0, 0}, size[3] = {1, 1, thick};
   const int counts[3] = {n, n, SLAB_LAYERS};
   box(out, 1, 1, thick);
-  if (lattice_append(out, lo, size, counts, 1.0 / ((double)n * n * n),
-                     scene_eta(p), scene_perturbation(p), &r, e))
+  if (scene_arrangement(p, 1, &a, e) ||
+      region_append(out, lo, size, counts, 1.0 / ((double)n * n * n), &a, e))
     return -1;
   for (size_t i = 0; i < out->count; i++) {
     struct part *q = &out->parts[i];
@@ -171,21 +170,23 @@ int build_gresho(const struct params *p, struct scene_particles *out,
   return 0;
 }
 
-/* Appends the light strips 0 <= y < 0.25 and 0.75 <= y < 1 (density 1,
- * spacing 1/n) and the dense strip between them; *rho2 is the latter's
- * density. */
-static int shear_lattices(const struct params *p, struct scene_particles *out,
-                          int n, double *rho2, struct sph_error *e) {
-  struct rng r = {1};
+/* Appends the light gas (density 1, spacing 1/n) in 0.75 <= y < 1.25,
+ * i.e. the strips 0.75 <= y < 1 and 0 <= y < 0.25 once y is wrapped (one
+ * region, so that a glass of it is as thick as both), and the dense strip
+ * between them; *rho2 is the latter's density. */
+static int shear_regions(const struct params *p, struct scene_particles *out,
+                         int n, double *rho2, struct sph_error *e) {
+  struct arrangement a;
   double thick = (double)SLAB_LAYERS / n, m = 1.0 / ((double)n * n * n);
-  const double strip[3] = {1, 0.25, thick}, core[3] = {1, 0.5, thick};
-  const double lo0[3] = {0, 0, 0}, lo1[3] = {0, 0.75, 0}, lo2[3] = {0, 0.25, 0};
-  const int counts[3] = {n, n / 4, SLAB_LAYERS};
-  const double eta = scene_eta(p), jitter = scene_perturbation(p);
-  if (lattice_append(out, lo0, strip, counts, m, eta, jitter, &r, e) ||
-      lattice_append(out, lo1, strip, counts, m, eta, jitter, &r, e))
+  const double light[3] = {1, 0.5, thick}, lo_light[3] = {0, 0.75, 0};
+  const double lo_core[3] = {0, 0.25, 0};
+  const int counts[3] = {n, n / 2, SLAB_LAYERS};
+  if (scene_arrangement(p, 1, &a, e) ||
+      region_append(out, lo_light, light, counts, m, &a, e))
     return -1;
-  return dense_lattice(out, lo2, core, 2, m, 0, p, rho2, e);
+  for (size_t i = 0; i < out->count; i++)
+    if (out->parts[i].x[1] >= 1) out->parts[i].x[1] -= 1;
+  return dense_region(out, lo_core, light, 2, m, 0, &a, rho2, e);
 }
 
 #define KH_RAMP 0.025 /* McNally et al.'s L */
@@ -219,7 +220,7 @@ int build_kelvin_helmholtz(const struct params *p, struct scene_particles *out,
                            struct sph_error *e) {
   int n = resolution(p, 4, "kelvin-helmholtz", e);
   double rho2, g = scene_gamma(p), eta = scene_eta(p);
-  if (n < 0 || shear_lattices(p, out, n, &rho2, e)) return -1;
+  if (n < 0 || shear_regions(p, out, n, &rho2, e)) return -1;
   box(out, 1, 1, (double)SLAB_LAYERS / n);
   for (size_t i = 0; i < out->count; i++) {
     struct part *q = &out->parts[i];
@@ -250,7 +251,7 @@ static void cut_square(struct scene_particles *out, size_t from, double lo,
 int build_square(const struct params *p, struct scene_particles *out,
                  struct sph_error *e) {
   int n = resolution(p, 4, "square", e);
-  struct rng r = {1};
+  struct arrangement a;
   double thick = (double)SLAB_LAYERS / n, m = 1.0 / ((double)n * n * n);
   double g = scene_gamma(p), rho_in, v = params_double(p, "Scene:bulk_velocity");
   const double lo[3] = {0, 0, 0}, size[3] = {1, 1, thick};
@@ -258,13 +259,13 @@ int build_square(const struct params *p, struct scene_particles *out,
   const int counts[3] = {n, n, SLAB_LAYERS};
   if (n < 0) return -1;
   box(out, 1, 1, thick);
-  if (lattice_append(out, lo, size, counts, m, scene_eta(p),
-                     scene_perturbation(p), &r, e))
+  if (scene_arrangement(p, 1, &a, e) ||
+      region_append(out, lo, size, counts, m, &a, e))
     return -1;
   cut_square(out, 0, 0.25, 0.75);
   set_pressure(out, 0, 2.5, 1, g);
   size_t outside = out->count;
-  if (dense_lattice(out, lo_in, size_in, 4, m, 1, p, &rho_in, e)) return -1;
+  if (dense_region(out, lo_in, size_in, 4, m, 1, &a, &rho_in, e)) return -1;
   set_pressure(out, outside, 2.5, rho_in, g);
   renumber(out);
   for (size_t i = 0; i < out->count; i++) out->parts[i].v[0] = (float)v;
@@ -274,19 +275,17 @@ int build_square(const struct params *p, struct scene_particles *out,
 int build_high_mach_sod(const struct params *p, struct scene_particles *out,
                         struct sph_error *e) {
   int n = resolution(p, 1, "high-mach-sod", e);
-  struct rng r = {1};
+  struct arrangement a;
   double g = scene_gamma(p), m = 0.125 / ((double)n * n * n);
   const double lo_l[3] = {0, 0, 0}, lo_r[3] = {1, 0, 0}, size[3] = {1, 0.5, 0.5};
   const int counts[3] = {2 * n, n, n};
   box(out, 2, 0.5, 0.5);
-  if (lattice_append(out, lo_l, size, counts, m, scene_eta(p),
-                     scene_perturbation(p), &r, e))
+  if (scene_arrangement(p, 1, &a, e) ||
+      region_append(out, lo_l, size, counts, m, &a, e))
     return -1;
   set_pressure(out, 0, 1000, 1, g);
   size_t left = out->count;
-  if (lattice_append(out, lo_r, size, counts, m, scene_eta(p),
-                     scene_perturbation(p), &r, e))
-    return -1;
+  if (region_append(out, lo_r, size, counts, m, &a, e)) return -1;
   set_pressure(out, left, 0.01, 1, g);
   return 0;
 }

@@ -21,7 +21,7 @@
 
 #include "params/params.h"
 #include "scenes/hard_scenes.h"
-#include "scenes/lattice.h"
+#include "scenes/placement.h"
 
 static void set_box(struct scene_particles *out, double x, double y, double z) {
   out->box[0] = x;
@@ -37,20 +37,20 @@ static void set_energy(struct scene_particles *out, size_t from, double u) {
 static int build_uniform(const struct params *p, struct scene_particles *out,
                          struct sph_error *e) {
   int n = (int)params_int(p, "Scene:resolution");
-  struct rng r = {(uint64_t)params_int(p, "Scene:seed")};
+  struct arrangement a;
   const double lo[3] = {0, 0, 0}, size[3] = {1, 1, 1};
   const int counts[3] = {n, n, n};
   double m = 1.0 / ((double)n * n * n);
   set_box(out, 1, 1, 1);
-  if (lattice_append(out, lo, size, counts, m, scene_eta(p),
-                     scene_perturbation(p), &r, e))
+  if (scene_arrangement(p, (uint64_t)params_int(p, "Scene:seed"), &a, e) ||
+      region_append(out, lo, size, counts, m, &a, e))
     return -1;
   double g = scene_gamma(p), sigma = params_double(p, "Scene:velocity_dispersion");
   set_energy(out, 0, 1.0 / (g * (g - 1))); /* sound speed 1 */
   double mean[3] = {0, 0, 0};
   for (size_t i = 0; i < out->count; i++)
     for (int d = 0; d < 3; d++) {
-      out->parts[i].v[d] = (float)(sigma * rng_normal(&r));
+      out->parts[i].v[d] = (float)(sigma * rng_normal(&a.rng));
       mean[d] += out->parts[i].v[d] / out->count;
     }
   for (size_t i = 0; i < out->count; i++) /* no net momentum */
@@ -64,19 +64,17 @@ static int build_sod(const struct params *p, struct scene_particles *out,
   if (n % 2)
     return sph_fail(e, "Scene:resolution: %d must be even for the sod scene "
                        "(the light side has n/2 particles across)", n);
-  struct rng r = {1};
+  struct arrangement a;
   double g = scene_gamma(p), m = 0.125 / ((double)n * n * n);
   const double lo_l[3] = {0, 0, 0}, lo_r[3] = {1, 0, 0}, size[3] = {1, 0.5, 0.5};
   const int n_l[3] = {2 * n, n, n}, n_r[3] = {n, n / 2, n / 2};
   set_box(out, 2, 0.5, 0.5);
-  if (lattice_append(out, lo_l, size, n_l, m, scene_eta(p),
-                     scene_perturbation(p), &r, e))
+  if (scene_arrangement(p, 1, &a, e) ||
+      region_append(out, lo_l, size, n_l, m, &a, e))
     return -1;
   set_energy(out, 0, 1.0 / ((g - 1) * 1.0));
   size_t left = out->count;
-  if (lattice_append(out, lo_r, size, n_r, m, scene_eta(p),
-                     scene_perturbation(p), &r, e))
-    return -1;
+  if (region_append(out, lo_r, size, n_r, m, &a, e)) return -1;
   set_energy(out, left, 0.1 / ((g - 1) * 0.125));
   return 0;
 }
@@ -94,13 +92,13 @@ static int closer(const void *a, const void *b) {
 static int build_sedov(const struct params *p, struct scene_particles *out,
                        struct sph_error *e) {
   int n = (int)params_int(p, "Scene:resolution");
-  struct rng r = {(uint64_t)params_int(p, "Scene:seed")};
+  struct arrangement a;
   const double lo[3] = {0, 0, 0}, size[3] = {1, 1, 1};
   const int counts[3] = {n, n, n};
   double m = 1.0 / ((double)n * n * n), g = scene_gamma(p);
   set_box(out, 1, 1, 1);
-  if (lattice_append(out, lo, size, counts, m, scene_eta(p),
-                     scene_perturbation(p), &r, e))
+  if (scene_arrangement(p, (uint64_t)params_int(p, "Scene:seed"), &a, e) ||
+      region_append(out, lo, size, counts, m, &a, e))
     return -1;
   set_energy(out, 0, 1e-6 / (g - 1));
   int hot = (int)params_int(p, "Scene:energy_particles");

@@ -1,4 +1,5 @@
 target_sources(swiftsph_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/scenes.c
-  ${CMAKE_CURRENT_LIST_DIR}/lattice.c
+  ${CMAKE_CURRENT_LIST_DIR}/placement.c
+  ${CMAKE_CURRENT_LIST_DIR}/glass.c
   ${CMAKE_CURRENT_LIST_DIR}/hard_scenes.c)
