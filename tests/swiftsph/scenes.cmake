@@ -53,14 +53,13 @@ endfunction()
 
 # Sod at resolution 24 (31 104 particles; 16 is refused: the default
 # kernel is too wide for the light side's 8 particles across) to t = 0.2:
-# ~14 s on one core.  Measured L1(rho) = 0.0148 around x = 1 (the sweep's
-# wendland-c2-1.4 runs: 0.0149 at n = 32 - the floor set by the stretched
-# lattice's gradient error, docs/swiftsph/hydro.md); the bound 0.022 is
-# 1.5x the measurement, room for the order of floating-point sums to
-# change, while SWIFT's kernel and eta (0.025 to 0.034 for every kernel at
-# eta 1.2348) or a lost pair term would fail.  The energy error measured
-# 7e-5; 1e-3 catches a scheme that stops conserving
-# energy (a missing pair term is > 1%).
+# ~14 s on one core.  Measured L1(rho) = 0.0145 around x = 1 (glass,
+# density-bias correction; the lattice gave 0.0148 without the correction,
+# docs/swiftsph/scenes.md); the bound 0.022 is 1.5x the measurement, room
+# for the order of floating-point sums to change, while SWIFT's kernel and
+# eta on a lattice (0.025) or a lost pair term would fail.  The energy
+# error measured 7e-5; 1e-3 catches a scheme that stops conserving energy
+# (a missing pair term is > 1%).
 sph_scene_run(sod sod "-P Scene:resolution:24")
 sph_scene_check(sod "'${SCENES_ANALYSIS_DIR}/sod.py' sod_0002.hdf5"
   "below \"$(metric L1_rho)\" 0.022 && below \"$(metric energy_error)\" 1e-3")
@@ -68,9 +67,9 @@ sph_scene_check(sod "'${SCENES_ANALYSIS_DIR}/sod.py' sod_0002.hdf5"
 # Sedov at 24^3 to t = 0.05: ~3 s.  The densest 0.01-wide bin measured at
 # 0.335, 3.6% inside the exact shock radius 0.3475 (the bin width alone is
 # 2.9% of it; the kernel smears the shock inward); the bound is 6%, 1.5x
-# the measured offset rounded up.  The peak density measured 1.74 (the
-# exact jump to 4 needs far more particles): above 1.2 (1.74 / 1.45) says
-# the shock formed.  Energy error measured 1.1e-4; the bound 2e-3 is the
+# the measured offset rounded up.  The peak density measured 1.76 (the
+# exact jump to 4 needs far more particles): above 1.2 (1.76 / 1.47) says
+# the shock formed.  Energy error measured 1.7e-4; the bound 2e-3 is the
 # same kind of gross-failure guard as Sod's, wider because the blast's
 # particles run on far shorter steps than their neighbours.
 sph_scene_run(sedov sedov "-P Scene:resolution:24")
@@ -92,14 +91,15 @@ sph_scene_check(high_mach_sod
   "'${SCENES_ANALYSIS_DIR}/check_snapshot.py' high_mach_sod_0002.hdf5"
   "\"$python\" '${SCENES_ANALYSIS_DIR}/high_mach_sod.py' high_mach_sod_0002.hdf5")
 
-# Pairing: a uniform box at rest settling from a lattice perturbed by +-0.2
+# Pairing: a uniform box at rest settling from a glass perturbed by +-0.2
 # spacings, 16^3 particles to t = 3 (three sound crossings), with the
 # default kernel and eta.  A kernel that pairs at that neighbour number
 # ends with many particles much closer than a spacing to a neighbour: the
-# cubic spline at eta 1.4 left 44% of a 20^3 box closer than 0.5 spacings
-# (min 0.01), while Wendland C2 at 1.4 and the cubic spline at 1.2348 left
-# none (min 0.83 and 0.66; docs/swiftsph/hydro.md).  The bound 1% fails
-# the first and leaves a stable kernel the noise of a settling box.
+# cubic spline at eta 1.4 left 59% of this box closer than 0.5 spacings
+# (44% of a 20^3 box from a perturbed lattice, min 0.01), while Wendland C2
+# at 1.4 and the cubic spline at 1.2348 left none (on the lattice: min 0.83
+# and 0.66; docs/swiftsph/hydro.md).  The bound 1% fails the first and
+# leaves a stable kernel the noise of a settling box.
 sph_scene_run(pairing uniform
   "-P Scene:resolution:16 -P Scene:velocity_dispersion:0 -P Scene:perturbation:0.2 -P TimeIntegration:time_end:3 -P Snapshots:delta_time:3")
 sph_scene_check(pairing "'${SCENES_ANALYSIS_DIR}/pairing.py' uniform_0001.hdf5"
