@@ -50,14 +50,12 @@ static const struct param_spec table[] = {
      "time between lines of statistics.txt (0: only the first)"},
 
     /* Wendland C2 at eta 1.4 (82 neighbours), not SWIFT's cubic spline at
-     * 1.2348 (48): on a lattice stretched twofold along one axis (the sod
-     * scene's rarefaction) the kernel-gradient sum that sets the pressure
-     * force is 0.51 of the exact one at eta 1.2348 and 0.79 at 1.4
-     * (swiftsph/analysis/lattice_gradient.py), which halves the sod L1
-     * error (docs/results/accuracy.md); the cubic spline pairs at 1.4 (44%
-     * of a settling uniform box's particles in pairs closer than half a
-     * spacing, swiftsph/analysis/pairing.py), Wendland kernels do not
-     * (Dehnen & Aly 2012). */
+     * 1.2348 (48): from glasses the sod error converges at order 0.79
+     * against 0.69 and the Gresho vortex's error is lower at every
+     * resolution (docs/results/accuracy.md; the Sedov peak at 64^3 is 2.59
+     * against 2.70); the cubic spline pairs at 1.4 (swiftsph/analysis/
+     * pairing.py), Wendland kernels do not (Dehnen & Aly 2012).
+     * docs/swiftsph/hydro.md gives the figures. */
     {"SPH:kernel", PARAM_STRING, "wendland_c2", ANY,
      "cubic_spline|quartic_spline|quintic_spline|wendland_c2|wendland_c4|"
      "wendland_c6",

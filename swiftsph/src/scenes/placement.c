@@ -52,6 +52,21 @@ static struct part *grow(struct scene_particles *out, size_t add,
   return p + out->count;
 }
 
+/* A shift drawn uniformly from [-perturbation, perturbation) spacings; no
+ * random number is drawn when perturbation is 0. */
+static double jitter(double perturbation, struct rng *r) {
+  return perturbation > 0 ? perturbation * (2 * rng_uniform(r) - 1) : 0;
+}
+
+/* Gives q, the particle appended at the end of out, its mass, h and id. */
+static void complete(struct scene_particles *out, struct part *q, double m,
+                     double h) {
+  q->mass = (float)m;
+  q->h = (float)h;
+  q->id = (long long)out->count + 1;
+  out->count++;
+}
+
 int lattice_append(struct scene_particles *out, const double lo[3],
                    const double size[3], const int n[3], double m,
                    double eta, double perturbation, struct rng *r,
@@ -64,16 +79,10 @@ int lattice_append(struct scene_particles *out, const double lo[3],
   for (int i = 0; i < n[0]; i++)
     for (int j = 0; j < n[1]; j++)
       for (int k = 0; k < n[2]; k++) {
-        int ijk[3] = {i, j, k};
-        for (int d = 0; d < 3; d++) {
-          double jitter = perturbation > 0 ? perturbation * (2 * rng_uniform(r) - 1) : 0;
-          q->x[d] = lo[d] + (ijk[d] + 0.5 + jitter) * spacing[d];
-        }
-        q->mass = (float)m;
-        q->h = (float)h;
-        q->id = (long long)out->count + 1;
-        out->count++;
-        q++;
+        const int ijk[3] = {i, j, k};
+        for (int d = 0; d < 3; d++)
+          q->x[d] = lo[d] + (ijk[d] + 0.5 + jitter(perturbation, r)) * spacing[d];
+        complete(out, q++, m, h);
       }
   return 0;
 }
@@ -120,15 +129,11 @@ static int glass_append(struct scene_particles *out, const double lo[3],
         for (size_t s = 0; s < in_tile; s++, q++) {
           const int ijk[3] = {i, j, k};
           for (int d = 0; d < 3; d++) {
-            double jitter = a->perturbation > 0
-                                ? a->perturbation * (2 * rng_uniform(&a->rng) - 1) : 0;
-            double at = ijk[d] * tile[d] + x[3 * s + d] + jitter * spacing;
+            double at = ijk[d] * tile[d] + x[3 * s + d] +
+                        jitter(a->perturbation, &a->rng) * spacing;
             q->x[d] = lo[d] + fmod(at + size[d], size[d]);
           }
-          q->mass = (float)m;
-          q->h = (float)(a->eta * spacing);
-          q->id = (long long)out->count + 1;
-          out->count++;
+          complete(out, q, m, a->eta * spacing);
         }
   free(x);
   return 0;
