@@ -14,14 +14,15 @@ Pareto plot and the quantity whose convergence order is fitted.
 # The schemes, named by what they set: kernels at two or three neighbour
 # numbers (resolution_eta), and around one of them the viscosity and
 # conduction settings, plus SWIFT's minimal-SPH configuration, all starting
-# from glasses, and the shipped scheme started from lattices.  Every
+# from glasses, and the shipped scheme started from lattices and without
+# the viscosity's velocity reconstruction.  Every
 # scheme sets all the keys below, so a result stays valid when the shipped
 # defaults change; SHIPPED names the scheme that equals swiftsph's
 # defaults (parameter_table.c), the one the targets are judged on.
 BASE = {"SPH:kernel": "cubic_spline", "SPH:resolution_eta": 1.2348,
         "SPH:viscosity_switch": "morris_monaghan", "SPH:viscosity_alpha": 0.8,
-        "SPH:viscosity_alpha_max": 2.0, "SPH:diffusion_alpha": 0.1,
-        "Scene:arrangement": "glass"}
+        "SPH:viscosity_alpha_max": 2.0, "SPH:viscosity_reconstruction": 1,
+        "SPH:diffusion_alpha": 0.1, "Scene:arrangement": "glass"}
 KERNELS = {"cubic": "cubic_spline", "quintic": "quintic_spline",
            "wendland-c2": "wendland_c2", "wendland-c4": "wendland_c4"}
 
@@ -47,9 +48,11 @@ SCHEMES = dict(
      scheme("cubic-1.4-conduction-1", SPH__resolution_eta=1.4,
             SPH__diffusion_alpha=1.0),
      scheme("swift-minimal", SPH__viscosity_switch="constant",
-            SPH__diffusion_alpha=0.0),
+            SPH__viscosity_reconstruction=0, SPH__diffusion_alpha=0.0),
      scheme("wendland-c2-1.4-lattice", SPH__kernel="wendland_c2",
-            SPH__resolution_eta=1.4, Scene__arrangement="lattice")])
+            SPH__resolution_eta=1.4, Scene__arrangement="lattice"),
+     scheme("wendland-c2-1.4-no-reconstruction", SPH__kernel="wendland_c2",
+            SPH__resolution_eta=1.4, SPH__viscosity_reconstruction=0)])
 
 SHIPPED = "wendland-c2-1.4"
 # Schemes whose kernel pairs at that neighbour number (a uniform box at
@@ -61,7 +64,7 @@ PAIRING = {name for name, params in SCHEMES.items()
            and params["SPH:resolution_eta"] >= 1.4}
 ALL = list(SCHEMES)
 FEW = ["wendland-c2-1.4", "cubic-1.2348", "swift-minimal",
-       "wendland-c2-1.4-lattice"]
+       "wendland-c2-1.4-lattice", "wendland-c2-1.4-no-reconstruction"]
 # The schemes that also run at the scenes' convergence resolutions: the
 # shipped one and its closest rival.
 CONVERGE = ["wendland-c2-1.4", "cubic-1.2348"]

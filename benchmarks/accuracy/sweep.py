@@ -11,8 +11,8 @@ but the last.  --scenes and --schemes choose what runs; accuracy.csv gets
 one row per metric of every run of the plan that has a result (of this
 sweep or an earlier one with the same options):
 
-  scene,scheme,kernel,eta,viscosity,diffusion,arrangement,resolution,
-  particles,threads,wall_s,steps,metric,value,error,target
+  scene,scheme,kernel,eta,viscosity,reconstruction,diffusion,arrangement,
+  resolution,particles,threads,wall_s,steps,metric,value,error,target
 
 with `error` from the value as plan.py defines it.  Besides the scene's
 metrics every run has energy_error (target: the scene's bound) and
@@ -36,7 +36,8 @@ import plan
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ANALYSIS = os.path.join(HERE, "..", "..", "swiftsph", "analysis")
-COLUMNS = ["scene", "scheme", "kernel", "eta", "viscosity", "diffusion",
+COLUMNS = ["scene", "scheme", "kernel", "eta", "viscosity", "reconstruction",
+           "diffusion",
            "arrangement", "resolution", "particles", "threads", "wall_s", "steps", "metric",
            "value", "error", "target"]
 
@@ -171,6 +172,7 @@ def rows_of(scene, scheme, n, threads, result):
     base = {"scene": scene, "scheme": scheme, "kernel": params["SPH:kernel"],
             "eta": params["SPH:resolution_eta"],
             "viscosity": params["SPH:viscosity_switch"],
+            "reconstruction": params["SPH:viscosity_reconstruction"],
             "diffusion": params["SPH:diffusion_alpha"],
             "arrangement": params["Scene:arrangement"], "resolution": n,
             "particles": result["particles"], "threads": threads,

@@ -105,6 +105,7 @@ void phys_hydro_defaults(struct hydro_props *hp, const char *kernel) {
   hp->alpha_visc_max = sph(p, "viscosity_alpha_max");
   hp->viscosity_length = sph(p, "viscosity_length");
   hp->beta_visc = sph(p, "viscosity_beta");
+  hp->viscosity_reconstruction = params_bool(p, "SPH:viscosity_reconstruction");
   hp->alpha_diffusion = sph(p, "diffusion_alpha");
   hp->limiter = params_bool(p, "TimeIntegration:limiter");
   hp->limiter_max_bin_difference =

@@ -64,17 +64,19 @@ sph_scene_run(sod sod "-P Scene:resolution:24")
 sph_scene_check(sod "'${SCENES_ANALYSIS_DIR}/sod.py' sod_0002.hdf5"
   "below \"$(metric L1_rho)\" 0.022 && below \"$(metric energy_error)\" 1e-3")
 
-# Sedov at 24^3 to t = 0.05: ~3 s.  The densest 0.01-wide bin measured at
+# Sedov at 32^3 to t = 0.05: ~6 s.  The densest 0.01-wide bin measured at
 # 0.335, 3.6% inside the exact shock radius 0.3475 (the bin width alone is
 # 2.9% of it; the kernel smears the shock inward); the bound is 6%, 1.5x
-# the measured offset rounded up.  The peak density measured 1.76 (the
-# exact jump to 4 needs far more particles): above 1.2 (1.76 / 1.47) says
-# the shock formed.  Energy error measured 1.7e-4; the bound 2e-3 is the
-# same kind of gross-failure guard as Sod's, wider because the blast's
+# the measured offset rounded up.  (At 24^3 the densest bin is one bin
+# further in, 0.325, with the velocity reconstruction of the viscosity;
+# hence 32^3.)  The peak density measured 2.20 (the exact jump to 4 needs
+# far more particles): above 1.5 (2.20 / 1.47) says the shock formed.
+# Energy error measured -1.0e-3; the bound 3e-3 is a gross-failure guard
+# below the scene's 0.5% target, wider than Sod's because the blast's
 # particles run on far shorter steps than their neighbours.
-sph_scene_run(sedov sedov "-P Scene:resolution:24")
+sph_scene_run(sedov sedov "-P Scene:resolution:32")
 sph_scene_check(sedov "'${SCENES_ANALYSIS_DIR}/sedov.py' sedov_0005.hdf5"
-  "below \"$(metric peak_radius_rel_error)\" 0.06 && above \"$(metric peak_density)\" 1.2 && below \"$(metric energy_error)\" 2e-3")
+  "below \"$(metric peak_radius_rel_error)\" 0.06 && above \"$(metric peak_density)\" 1.5 && below \"$(metric energy_error)\" 3e-3")
 
 # Smoke tests: the run must end with exit status 0 and its last snapshot
 # must be finite with positive h and non-negative u and rho

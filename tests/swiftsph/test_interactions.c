@@ -16,10 +16,12 @@
  * and iact_force (hydro/hydro_iact.h), summing in double.
  *
  * Checked for every particle: wcount, rho, div_v, a_hydro, u_dt and
- * v_sig_max.  Three set-ups: a cubic lattice and uniform random points
- * with the given h (the ghost told to accept it as it is), and random
- * points with h solved by the ghost (which then recomputes densities
- * itself, and changes h between the density and the force loops).
+ * v_sig_max.  Four set-ups: a cubic lattice and uniform random points
+ * with the given h (the ghost told to accept it as it is), random points
+ * with h solved by the ghost (which then recomputes densities itself, and
+ * changes h between the density and the force loops), and random points
+ * whose viscosity reconstructs velocities with the gradients the density
+ * loop summed.
  *
  * Tolerances.  Each term is the same float expression in both sums, but
  * (1) the loops add it to a running float sum in another order, and (2)
@@ -87,6 +89,7 @@ struct setup {
   size_t n;
   int solve_h;  /* 0: the ghost keeps the given h */
   int mixed;    /* expect unsplit top cells and octrees of depth >= 2 */
+  int reconstruction; /* SPH:viscosity_reconstruction */
 };
 
 /* The spread of h along x: 0.6 for |x| < 1/6 (periodically), 1.35 at
@@ -148,7 +151,7 @@ static struct terms pair_terms(const struct hydro_props *hp,
     iact_density(&hp->kernel, r2, dx, &d, pj->mass, pj->v);
     t.f[WCOUNT] = d.wcount;
     t.f[RHO] = d.rho;
-    t.f[DIV_V] = d.div_v;
+    t.f[DIV_V] = d.grad_v[0][0] + d.grad_v[1][1] + d.grad_v[2][2];
   }
   if (r2 < R * R && r2 > 0.f) {
     hydro_init_force(&f);
@@ -296,6 +299,7 @@ static void run_setup(const struct setup *su) {
   /* a Newton step moves h by at most a factor 2: h_tolerance 10 makes the
    * ghost accept every h as given */
   if (!su->solve_h) hp.h_tolerance = 10.f;
+  hp.viscosity_reconstruction = su->reconstruction;
   size_t n;
   struct part *parts = make_particles(su, &n);
   PHYS_CHECK(parts != NULL, "out of memory");
@@ -331,9 +335,10 @@ static void run_setup(const struct setup *su) {
 
 int main(void) {
   static const struct setup setups[] = {
-      {"lattice 20^3, given h", 1, 20, 0, 0, 1},
-      {"random 8000, given h", 0, 0, 8000, 0, 1},
-      {"random 8000, h solved by the ghost", 0, 0, 8000, 1, 0},
+      {"lattice 20^3, given h", 1, 20, 0, 0, 1, 0},
+      {"random 8000, given h", 0, 0, 8000, 0, 1, 0},
+      {"random 8000, h solved by the ghost", 0, 0, 8000, 1, 0, 0},
+      {"random 8000, given h, viscosity reconstruction", 0, 0, 8000, 0, 1, 1},
   };
   for (size_t k = 0; k < sizeof setups / sizeof setups[0]; k++)
     run_setup(&setups[k]);

@@ -91,6 +91,8 @@ static const struct param_spec table[] = {
      "decay: tau = h / (viscosity_length c)"},
     {"SPH:viscosity_beta", PARAM_DOUBLE, "3.0", NON_NEGATIVE, NULL,
      "v_sig = c_i + c_j - beta mu_ij"},
+    {"SPH:viscosity_reconstruction", PARAM_BOOL, "1", 0, 1, NULL,
+     "viscosity sees velocities reconstructed to the pair's midpoint"},
     /* 0.1, not Price's 1: with individual time steps, alpha 1 let the
      * frozen fluxes of long-step neighbours of the Sedov blast gain 2.2%
      * of the energy at 16^3 (alpha 0.1: -0.10%, 0.3: -0.11%, 0: -0.18%). */

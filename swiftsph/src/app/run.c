@@ -84,6 +84,7 @@ static int hydro_from_params(const struct params *p, const struct unit_system *u
                     hp->alpha_visc_min, hp->alpha_visc_max);
   hp->viscosity_length = (float)params_double(p, "SPH:viscosity_length");
   hp->beta_visc = (float)params_double(p, "SPH:viscosity_beta");
+  hp->viscosity_reconstruction = params_bool(p, "SPH:viscosity_reconstruction");
   hp->alpha_diffusion = (float)params_double(p, "SPH:diffusion_alpha");
   hp->limiter = params_bool(p, "TimeIntegration:limiter");
   hp->limiter_max_bin_difference =

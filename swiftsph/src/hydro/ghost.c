@@ -71,8 +71,8 @@ static void solve_h(const struct hydro_props *hp, const struct space *s,
       p->rho += p->rho_dh * (float)dh;
       p->wcount += p->wcount_dh * (float)dh;
       const float keep = p->rho / rho_old;
-      p->div_v *= keep;
-      for (int k = 0; k < 3; k++) p->rot_v[k] *= keep;
+      for (int l = 0; l < 3; l++)
+        for (int k = 0; k < 3; k++) p->grad_v[l][k] *= keep;
       break;
     }
     if (h_new == h) { /* pinned at a bound */

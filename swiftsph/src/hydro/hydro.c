@@ -9,8 +9,7 @@ void hydro_init_density(struct part *p) {
   p->wcount_dh = 0;
   p->rho = 0;
   p->rho_dh = 0;
-  p->div_v = 0;
-  p->rot_v[0] = p->rot_v[1] = p->rot_v[2] = 0;
+  memset(p->grad_v, 0, sizeof p->grad_v);
 }
 
 void hydro_init_force(struct part *p) {
@@ -87,12 +86,13 @@ void hydro_end_density(const struct hydro_props *hp, struct part *p,
   const float omega = 1.f + p->h * p->rho_dh * rho_inv / 3.f;
   p->f_gradh = fabsf(omega) > 1e-3f ? 1.f / omega : 1.f;
   const float norm = p->f_gradh * rho_inv;
-  p->div_v *= norm;
-  float curl2 = 0;
-  for (int k = 0; k < 3; k++) {
-    p->rot_v[k] *= norm;
-    curl2 += p->rot_v[k] * p->rot_v[k];
-  }
+  float (*g)[3] = p->grad_v;
+  for (int l = 0; l < 3; l++)
+    for (int k = 0; k < 3; k++) g[l][k] *= norm;
+  p->div_v = g[0][0] + g[1][1] + g[2][2];
+  const float curl[3] = {g[2][1] - g[1][2], g[0][2] - g[2][0],
+                         g[1][0] - g[0][1]};
+  const float curl2 = curl[0] * curl[0] + curl[1] * curl[1] + curl[2] * curl[2];
   hydro_set_pressure(hp, p);
   const float div = fabsf(p->div_v);
   p->balsara = div / (div + sqrtf(curl2) + 1e-4f * p->soundspeed / p->h);

@@ -21,8 +21,10 @@ static inline float min_f(float a, float b) { return a < b ? a : b; }
 static inline float max_f(float a, float b) { return a > b ? a : b; }
 
 /* Adds neighbour j (mass mj, velocity vj) to i's density sums (Price 2012
- * eqs. 10, 103, and the velocity divergence and curl of eqs. 168-169), with
- * i's smoothing length. */
+ * eqs. 10, 103) and to its velocity gradient, the SPH estimate
+ * d v^l / d x^k = -(1/rho) sum_j m_j (v_i - v_j)^l dW/dx^k whose trace and
+ * antisymmetric part are Price's eqs. 168-169, with i's smoothing
+ * length. */
 static inline void iact_density(const struct kernel *k, float r2,
                                 const float dx[3], struct part *pi, float mj,
                                 const float vj[3]) {
@@ -43,13 +45,44 @@ static inline void iact_density(const struct kernel *k, float r2,
   if (r2 > 0.f) {
     /* grad_i W = (dW/dr / r) dx */
     const float dW_dr_over_r = dw_du * H_inv3 * H_inv / r;
-    const float dv[3] = {pi->v[0] - vj[0], pi->v[1] - vj[1], pi->v[2] - vj[2]};
     const float f = mj * dW_dr_over_r;
-    pi->div_v -= f * (dv[0] * dx[0] + dv[1] * dx[1] + dv[2] * dx[2]);
-    pi->rot_v[0] += f * (dv[1] * dx[2] - dv[2] * dx[1]);
-    pi->rot_v[1] += f * (dv[2] * dx[0] - dv[0] * dx[2]);
-    pi->rot_v[2] += f * (dv[0] * dx[1] - dv[1] * dx[0]);
+    for (int l = 0; l < 3; l++) {
+      const float fdv = f * (pi->v[l] - vj[l]);
+      for (int c = 0; c < 3; c++) pi->grad_v[l][c] -= fdv * dx[c];
+    }
   }
+}
+
+/* dx . G . dx for a velocity gradient G: the change of v . dx along dx
+ * that G predicts. */
+static inline float gradient_along(const float G[3][3], const float dx[3]) {
+  float q = 0;
+  for (int l = 0; l < 3; l++)
+    q += dx[l] * (G[l][0] * dx[0] + G[l][1] * dx[1] + G[l][2] * dx[2]);
+  return q;
+}
+
+/* The approach speed times r that the viscosity sees: dvdx = v_ij . x_ij,
+ * less the part of it a smooth velocity field explains (Frontiere et al.
+ * 2017; Rosswog 2020).  Each particle's velocity is reconstructed to the
+ * pair's midpoint with its own gradient, v_i - G_i dx / 2 and
+ * v_j + G_j dx / 2, the slopes limited by van Leer's limiter
+ * phi = 4 q_i q_j / (q_i + q_j)^2 (0 when q_i, q_j differ in sign), which
+ * takes half the harmonic mean of q = dx . G . dx from each side.  In a
+ * linear flow q_i = q_j = dvdx: the pair is not approaching at the
+ * midpoint and feels no viscosity; across a shock one side's q is small
+ * and the limiter keeps the full dvdx.  The result lies in [dvdx, 0], so
+ * reconstruction only ever takes viscosity away (and viscous heating
+ * stays >= 0). */
+static inline float viscous_approach(const struct part *pi,
+                                     const struct part *pj, const float dx[3],
+                                     float dvdx) {
+  if (dvdx >= 0.f) return 0.f;
+  const float qi = gradient_along(pi->grad_v, dx);
+  const float qj = gradient_along(pj->grad_v, dx);
+  const float qq = qi * qj;
+  const float smooth = qq > 0.f ? 2.f * qq / (qi + qj) : 0.f;
+  return min_f(max_f(dvdx - smooth, dvdx), 0.f);
 }
 
 /* What a force interaction gives both particles of a pair (Price 2012 eqs.
@@ -81,13 +114,20 @@ static inline void force_terms(const struct hydro_props *hp, float r2,
                        pi->v[2] - pj->v[2]};
   const float dvdx = dv[0] * dx[0] + dv[1] * dx[1] + dv[2] * dx[2];
 
-  /* Viscosity: only approaching pairs (mu < 0). */
-  const float mu = min_f(dvdx, 0.f) * r_inv;
-  t->v_sig = pi->soundspeed + pj->soundspeed - hp->beta_visc * mu;
+  /* Viscosity: only approaching pairs (mu < 0).  The time step's signal
+   * velocity takes the full approach speed: reconstruction tells how much
+   * of it is dissipated, not how fast the pair closes in. */
+  const float c_ij = pi->soundspeed + pj->soundspeed;
+  t->v_sig = c_ij - hp->beta_visc * min_f(dvdx, 0.f) * r_inv;
+  const float mu = (hp->viscosity_reconstruction
+                        ? viscous_approach(pi, pj, dx, dvdx)
+                        : min_f(dvdx, 0.f)) *
+                   r_inv;
+  const float v_sig_visc = c_ij - hp->beta_visc * mu;
   const float rho_ij = 0.5f * (pi->rho + pj->rho);
   const float alpha_ij = 0.5f * (pi->alpha_visc * pi->balsara +
                                  pj->alpha_visc * pj->balsara);
-  const float visc = -0.5f * alpha_ij * t->v_sig * mu / rho_ij;
+  const float visc = -0.5f * alpha_ij * v_sig_visc * mu / rho_ij;
   const float mean_dW_dr_over_r = 0.5f * (dWi_dr_over_r + dWj_dr_over_r);
   const float visc_term = visc * mean_dW_dr_over_r;
 

@@ -30,6 +30,8 @@ struct hydro_props {
   float alpha_visc_min, alpha_visc_max;
   float viscosity_length;   /* decay: tau = h / (viscosity_length c) */
   float beta_visc;          /* v_sig = c_i + c_j - beta mu_ij */
+  int viscosity_reconstruction; /* mu_ij from velocities reconstructed to
+                                   the pair's midpoint (hydro_iact.h) */
   float alpha_diffusion;    /* Price (2008) conduction; 0 switches it off */
   int limiter;              /* time-step limiter on/off */
   int limiter_max_bin_difference; /* neighbours at most this many bins up */

@@ -28,15 +28,18 @@ struct part {
   float f_gradh;    /* 1 / Omega, Price (2012) eq. 103 */
   float balsara;    /* Balsara (1995) switch, in [0,1] */
   float alpha_visc; /* time-dependent viscosity coefficient */
-  float div_v;      /* velocity divergence (density loop); the drift
+  float div_v;      /* velocity divergence (trace of grad_v); the drift
                        predicts h with d ln h / dt = div_v / 3 */
   float v_sig_max;  /* largest signal velocity seen in the force loop */
+  /* Velocity gradient d v^l / d x^k in grad_v[l][k]: summed by the density
+   * loop, normalised at its end; the force loop's viscosity reconstructs
+   * velocities with it. */
+  float grad_v[3][3];
 
   /* Density-loop sums, valid between the density loop and the ghost. */
   float wcount;     /* sum_j W(r_ij, h_i): number density */
   float wcount_dh;  /* its derivative with respect to h_i */
   float rho_dh;     /* d rho / d h_i */
-  float rot_v[3];   /* curl of v, un-normalised */
 
   long long id;
   integertime_t ti_begin; /* start of the current step */
