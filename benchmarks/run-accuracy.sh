@@ -59,4 +59,5 @@ if [[ $report -eq 1 ]]; then
   "$PYTHON" "$ROOT/benchmarks/accuracy/report.py" "$out/accuracy.csv" \
     --md "$ROOT/docs/results/accuracy.md" --png-dir "$ROOT/docs/results/accuracy" \
     --command "$command" --machine "$machine"
+  cp "$out/accuracy.csv" "$ROOT/docs/results/accuracy/accuracy.csv"
 fi

@@ -13,31 +13,40 @@
  *    pairwise sums, so what remains is the integrator's: KDK is second
  *    order, and with individual steps a pair's action and reaction are
  *    integrated over different steps, so momentum too drifts by O(dt^2)
- *    per unit time.  Measured: |dE|/E 1.9e-4 and |dp|/sum(m|v|) 1.0e-5;
- *    the bounds are 3 and 5 times that.
+ *    per unit time.  Measured: |dE|/E 2.1e-4 and |dp|/sum(m|v|) 1.3e-5;
+ *    the bounds are 3 and 4 times that.
  * 2. The same at CFL 0.1 (~115 steps): both errors must shrink by at least
  *    2.5 when the step halves, which second order (4) passes and first
  *    order (2) or an O(1) error such as a missed or one-sided pair
- *    interaction fails.  Measured ratios 3.6 (energy) and 3.2 (momentum).
+ *    interaction fails.  Measured ratios 3.4 (energy) and 4.0 (momentum).
  *    These runs use the cubic spline at eta 1.2348 on the perturbed
  *    lattice, the set-up the bounds were measured with: with the default
  *    Wendland C2 at eta 1.4 the energy ratio is 3.3 but the momentum ratio
  *    1.9 (fine run 1.55e-5, coarse 3.0e-5, bins 48..50 and 49..51), and
  *    the cubic spline from the default glass gives 2.25 (2.0e-5, 4.6e-5) -
- *    not understood yet, an open point of the accuracy issue, so not
- *    hidden in a looser bound here.
+ *    measured before the viscosity's velocity reconstruction; not
+ *    understood yet, an open point of the accuracy issue, so not hidden
+ *    in a looser bound here.
  * 3. Global steps (dt_max 1e-3 below every CFL step, ~200 steps): every
  *    pair's action and reaction are then equal and applied over the same
  *    step, so momentum is conserved to float rounding.  Each of the 2 kicks
  *    per step rounds each velocity by <= u = FLT_EPSILON / 2 relative, so
  *    |dp| <= (kicks) u sum(m|v|) = steps FLT_EPSILON sum(m|v|), ~1.5e-5;
- *    measured 1.6e-8. */
+ *    measured 1.6e-8.  The same with the pressure-energy formulation
+ *    (2.3e-8): its pair forces are antisymmetric too.  The energy error of
+ *    both is then the integrator's alone: measured 3.6e-5 (density-energy)
+ *    and 4.3e-5 (pressure-energy), bound 2e-4, which a pressure-energy
+ *    force or heating term that does not match the other fails. */
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
 
 #include "engine/outputs.h"
 #include "physics_support.h"
+
+#define DENSITY_ENERGY "SPH:formulation:density_energy"
+#define PRESSURE_ENERGY "SPH:formulation:pressure_energy"
+#define GLOBAL_ENERGY_BOUND 2e-4 /* see 3. above */
 
 struct run_result {
   long long steps;
@@ -70,13 +79,15 @@ static void track_bins(const struct space *s, struct run_result *r) {
   }
 }
 
-static struct run_result run_uniform(const char *cfl, const char *dt_max) {
+static struct run_result run_uniform(const char *cfl, const char *dt_max,
+                                     const char *formulation) {
   const char *overrides[] = {
       "Scene:resolution:12", "Scene:velocity_dispersion:1",
       "TimeIntegration:time_end:0.2", "SPH:kernel:cubic_spline",
-      "SPH:resolution_eta:1.2348", "Scene:arrangement:lattice", cfl, dt_max};
+      "SPH:resolution_eta:1.2348", "Scene:arrangement:lattice", cfl, dt_max,
+      formulation};
   struct app_run run;
-  phys_scene_start(&run, "uniform", 1, overrides, 8);
+  phys_scene_start(&run, "uniform", 1, overrides, 9);
   struct engine *e = &run.engine;
   double p0[3], p[3];
   const double E0 = total_energy(e, p0), P = momentum_scale(&e->space);
@@ -93,8 +104,8 @@ static struct run_result run_uniform(const char *cfl, const char *dt_max) {
     r.momentum_error = fmax(r.momentum_error, dp);
   } while (rc == 1);
   r.steps = e->step;
-  printf("%s, %s: %lld steps, bins %d..%d, max |dE|/E %.3e, max |dp|/sum(m|v|) "
-         "%.3e\n", cfl, dt_max, r.steps, r.bin_lo, r.bin_hi, r.energy_error,
+  printf("%s, %s, %s: %lld steps, bins %d..%d, max |dE|/E %.3e, max "
+         "|dp|/sum(m|v|) %.3e\n", formulation, cfl, dt_max, r.steps, r.bin_lo, r.bin_hi, r.energy_error,
          r.momentum_error);
   phys_scene_stop(&run);
   return r;
@@ -102,7 +113,7 @@ static struct run_result run_uniform(const char *cfl, const char *dt_max) {
 
 int main(void) {
   const struct run_result fine =
-      run_uniform("SPH:CFL_condition:0.05", "TimeIntegration:dt_max:1");
+      run_uniform("SPH:CFL_condition:0.05", "TimeIntegration:dt_max:1", DENSITY_ENERGY);
   PHYS_CHECK(fine.steps >= 200, "only %lld steps", fine.steps);
   PHYS_CHECK(fine.bin_hi > fine.bin_lo, "a single time bin (%d) was used",
              fine.bin_lo);
@@ -112,7 +123,7 @@ int main(void) {
              fine.momentum_error);
 
   const struct run_result coarse =
-      run_uniform("SPH:CFL_condition:0.1", "TimeIntegration:dt_max:1");
+      run_uniform("SPH:CFL_condition:0.1", "TimeIntegration:dt_max:1", DENSITY_ENERGY);
   const double e_ratio = coarse.energy_error / fine.energy_error;
   const double p_ratio = coarse.momentum_error / fine.momentum_error;
   printf("halving the step: energy error / %.2f, momentum error / %.2f\n",
@@ -120,13 +131,20 @@ int main(void) {
   PHYS_CHECK(e_ratio >= 2.5, "energy error shrinks only by %.2f", e_ratio);
   PHYS_CHECK(p_ratio >= 2.5, "momentum error shrinks only by %.2f", p_ratio);
 
-  const struct run_result global =
-      run_uniform("SPH:CFL_condition:0.1", "TimeIntegration:dt_max:1e-3");
-  PHYS_CHECK(global.bin_hi == global.bin_lo, "bins %d..%d with a global step",
-             global.bin_lo, global.bin_hi);
-  const double rounding = (double)global.steps * FLT_EPSILON;
-  PHYS_CHECK(global.momentum_error <= rounding,
-             "global steps: momentum error %.3e > %.3e", global.momentum_error,
-             rounding);
+  for (int f = 0; f < 2; f++) {
+    const char *formulation = f ? PRESSURE_ENERGY : DENSITY_ENERGY;
+    const struct run_result global = run_uniform(
+        "SPH:CFL_condition:0.1", "TimeIntegration:dt_max:1e-3", formulation);
+    PHYS_CHECK(global.bin_hi == global.bin_lo,
+               "%s: bins %d..%d with a global step", formulation,
+               global.bin_lo, global.bin_hi);
+    const double rounding = (double)global.steps * FLT_EPSILON;
+    PHYS_CHECK(global.momentum_error <= rounding,
+               "%s, global steps: momentum error %.3e > %.3e", formulation,
+               global.momentum_error, rounding);
+    PHYS_CHECK(global.energy_error <= GLOBAL_ENERGY_BOUND,
+               "%s, global steps: energy error %.3e > %g", formulation,
+               global.energy_error, GLOBAL_ENERGY_BOUND);
+  }
   return phys_status();
 }

@@ -15,13 +15,14 @@
  * all pairs at their nearest periodic image calls the same iact_density
  * and iact_force (hydro/hydro_iact.h), summing in double.
  *
- * Checked for every particle: wcount, rho, div_v, a_hydro, u_dt and
- * v_sig_max.  Four set-ups: a cubic lattice and uniform random points
+ * Checked for every particle: wcount, rho, rho_u, div_v, a_hydro, u_dt
+ * and v_sig_max.  Five set-ups: a cubic lattice and uniform random points
  * with the given h (the ghost told to accept it as it is), random points
  * with h solved by the ghost (which then recomputes densities itself, and
- * changes h between the density and the force loops), and random points
+ * changes h between the density and the force loops), random points
  * whose viscosity reconstructs velocities with the gradients the density
- * loop summed.
+ * loop summed, and random points with h solved and the pressure-energy
+ * formulation (whose pressure is the sum rho_u, also checked).
  *
  * Tolerances.  Each term is the same float expression in both sums, but
  * (1) the loops add it to a running float sum in another order, and (2)
@@ -65,9 +66,9 @@
 #define POSITION_ROUNDING (FLT_EPSILON / 2) /* 2^-24 */
 
 /* The summed fields; a_hydro's three components are 3 fields. */
-enum { WCOUNT, RHO, DIV_V, AX, AY, AZ, U_DT, FIELDS };
+enum { WCOUNT, RHO, RHO_U, DIV_V, AX, AY, AZ, U_DT, FIELDS };
 static const char *const field_names[FIELDS] = {
-    "wcount", "rho", "div_v (raw sum)", "a_hydro[0]", "a_hydro[1]",
+    "wcount", "rho", "rho_u", "div_v (raw sum)", "a_hydro[0]", "a_hydro[1]",
     "a_hydro[2]", "u_dt"};
 
 /* What one pair adds to particle i at one dx, as the loops compute it. */
@@ -90,6 +91,7 @@ struct setup {
   int solve_h;  /* 0: the ghost keeps the given h */
   int mixed;    /* expect unsplit top cells and octrees of depth >= 2 */
   int reconstruction; /* SPH:viscosity_reconstruction */
+  enum hydro_formulation formulation;
 };
 
 /* The spread of h along x: 0.6 for |x| < 1/6 (periodically), 1.35 at
@@ -148,9 +150,10 @@ static struct terms pair_terms(const struct hydro_props *hp,
   struct part d = *pi, f = *pi, neighbour = *pj;
   if (r2 < Hi * Hi) {
     hydro_init_density(&d);
-    iact_density(&hp->kernel, r2, dx, &d, pj->mass, pj->v);
+    iact_density(&hp->kernel, r2, dx, &d, pj->mass, pj->u, pj->v);
     t.f[WCOUNT] = d.wcount;
     t.f[RHO] = d.rho;
+    t.f[RHO_U] = d.rho_u;
     t.f[DIV_V] = d.grad_v[0][0] + d.grad_v[1][1] + d.grad_v[2][2];
   }
   if (r2 < R * R && r2 > 0.f) {
@@ -203,7 +206,9 @@ static void brute_force(const struct hydro_props *hp, const struct space *s,
     if (fabsf(dx[0]) > R || fabsf(dx[1]) > R || fabsf(dx[2]) > R) continue;
     if (j == i) {
       struct terms t = pair_terms(hp, pi, pj, dx);
-      t.f[RHO] *= 1 - hp->density_bias; /* hydro.c removes this part of it */
+      /* hydro.c removes this part of the self-contribution */
+      t.f[RHO] *= 1 - hp->density_bias;
+      t.f[RHO_U] *= 1 - hp->density_bias;
       for (int f = 0; f < FIELDS; f++) ref->sum[f] += t.f[f];
       for (int f = 0; f < FIELDS; f++) ref->abs[f] += fabs(t.f[f]);
     } else {
@@ -226,6 +231,7 @@ static void compare(const struct part *p, const struct reference *ref,
                     struct trackers *t) {
   const double got[FIELDS] = {p->wcount,
                               p->rho,
+                              p->rho_u,
                               p->div_v * p->rho / p->f_gradh, /* undo the ghost's */
                               p->a_hydro[0],
                               p->a_hydro[1],
@@ -300,6 +306,7 @@ static void run_setup(const struct setup *su) {
    * ghost accept every h as given */
   if (!su->solve_h) hp.h_tolerance = 10.f;
   hp.viscosity_reconstruction = su->reconstruction;
+  hp.formulation = su->formulation;
   size_t n;
   struct part *parts = make_particles(su, &n);
   PHYS_CHECK(parts != NULL, "out of memory");
@@ -335,10 +342,14 @@ static void run_setup(const struct setup *su) {
 
 int main(void) {
   static const struct setup setups[] = {
-      {"lattice 20^3, given h", 1, 20, 0, 0, 1, 0},
-      {"random 8000, given h", 0, 0, 8000, 0, 1, 0},
-      {"random 8000, h solved by the ghost", 0, 0, 8000, 1, 0, 0},
-      {"random 8000, given h, viscosity reconstruction", 0, 0, 8000, 0, 1, 1},
+      {"lattice 20^3, given h", 1, 20, 0, 0, 1, 0, FORMULATION_DENSITY_ENERGY},
+      {"random 8000, given h", 0, 0, 8000, 0, 1, 0, FORMULATION_DENSITY_ENERGY},
+      {"random 8000, h solved by the ghost", 0, 0, 8000, 1, 0, 0,
+       FORMULATION_DENSITY_ENERGY},
+      {"random 8000, given h, viscosity reconstruction", 0, 0, 8000, 0, 1, 1,
+       FORMULATION_DENSITY_ENERGY},
+      {"random 8000, h solved by the ghost, pressure-energy", 0, 0, 8000, 1, 0,
+       1, FORMULATION_PRESSURE_ENERGY},
   };
   for (size_t k = 0; k < sizeof setups / sizeof setups[0]; k++)
     run_setup(&setups[k]);

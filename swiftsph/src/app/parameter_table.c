@@ -49,7 +49,7 @@ static const struct param_spec table[] = {
     {"Statistics:delta_time", PARAM_DOUBLE, NULL, NON_NEGATIVE, NULL,
      "time between lines of statistics.txt (0: only the first)"},
 
-    /* Wendland C2 at eta 1.4 (82 neighbours), not SWIFT's cubic spline at
+    /* Wendland C2 at eta 1.4 (83 neighbours), not SWIFT's cubic spline at
      * 1.2348 (48): from glasses the sod error converges at order 0.79
      * against 0.69 and the Gresho vortex's error is lower at every
      * resolution (docs/results/accuracy.md; the Sedov peak at 64^3 is 2.59
@@ -60,6 +60,10 @@ static const struct param_spec table[] = {
      "cubic_spline|quartic_spline|quintic_spline|wendland_c2|wendland_c4|"
      "wendland_c6",
      "smoothing kernel (Dehnen & Aly 2012 convention)"},
+    {"SPH:formulation", PARAM_STRING, "density_energy", ANY,
+     "density_energy|pressure_energy",
+     "pressure force: Price (2012) density-energy or Hopkins (2013) "
+     "pressure-energy SPH"},
     {"SPH:resolution_eta", PARAM_DOUBLE, "1.4", 0.5, 5, NULL,
      "h = eta (m / rho)^(1/3)"},
     {"SPH:h_tolerance", PARAM_DOUBLE, "1e-4", 1e-7, 0.1, NULL,

@@ -59,6 +59,10 @@ static double energy_floor(const struct params *p, const struct unit_system *u,
 static int hydro_from_params(const struct params *p, const struct unit_system *u,
                              struct hydro_props *hp, struct sph_error *e) {
   if (kernel_from_name(params_string(p, "SPH:kernel"), &hp->kernel, e)) return -1;
+  hp->formulation =
+      strcmp(params_string(p, "SPH:formulation"), "pressure_energy") == 0
+          ? FORMULATION_PRESSURE_ENERGY
+          : FORMULATION_DENSITY_ENERGY;
   hp->eta = (float)params_double(p, "SPH:resolution_eta");
   hp->density_bias = (float)kernel_density_bias(&hp->kernel, hp->eta);
   hp->h_tolerance = (float)params_double(p, "SPH:h_tolerance");

@@ -86,7 +86,9 @@ int app_write_snapshot(struct engine *e, int index, double time,
                  IO_FLOAT, 1, alpha_visc, 0, 0, 0, 0),
   };
   const struct io_attribute scheme[] = {
-      {"Scheme", "Density-Energy SPH with grad-h (Price 2012)", 0},
+      {"Scheme", hp->formulation == FORMULATION_PRESSURE_ENERGY
+                     ? "Pressure-Energy SPH with grad-h (Hopkins 2013)"
+                     : "Density-Energy SPH with grad-h (Price 2012)", 0},
       {"Kernel function", hp->kernel.name, 0},
       {"Kernel target N_ngb", NULL, kernel_neighbour_number(&hp->kernel, hp->eta)},
       {"Kernel eta", NULL, hp->eta},

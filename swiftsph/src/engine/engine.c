@@ -66,6 +66,7 @@ int engine_init(struct engine *e, struct sph_error *err) {
     p->time_bin = 0;
     p->wakeup_bin = 127;
     p->alpha_visc = e->hydro.alpha_visc;
+    p->pressure_ratio = 1;
     p->div_v = 0;
     for (int k = 0; k < 3; k++) {
       xp->v_full[k] = p->v[k];

@@ -70,6 +70,7 @@ static void solve_h(const struct hydro_props *hp, const struct space *s,
       p->h = (float)h_new;
       p->rho += p->rho_dh * (float)dh;
       p->wcount += p->wcount_dh * (float)dh;
+      p->rho_u += p->rho_u_dh * (float)dh;
       const float keep = p->rho / rho_old;
       for (int l = 0; l < 3; l++)
         for (int k = 0; k < 3; k++) p->grad_v[l][k] *= keep;

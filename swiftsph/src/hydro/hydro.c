@@ -9,6 +9,8 @@ void hydro_init_density(struct part *p) {
   p->wcount_dh = 0;
   p->rho = 0;
   p->rho_dh = 0;
+  p->rho_u = 0;
+  p->rho_u_dh = 0;
   memset(p->grad_v, 0, sizeof p->grad_v);
 }
 
@@ -20,7 +22,7 @@ void hydro_init_force(struct part *p) {
 }
 
 void hydro_set_pressure(const struct hydro_props *hp, struct part *p) {
-  p->pressure = (hp->gamma - 1.f) * p->rho * p->u;
+  p->pressure = p->pressure_ratio * (hp->gamma - 1.f) * p->rho * p->u;
   p->soundspeed = sqrtf(hp->gamma * p->pressure / p->rho);
 }
 
@@ -66,9 +68,9 @@ static float advance_viscosity(const struct hydro_props *hp,
   return (float)fmin(fmax(a, hp->alpha_visc_min), hp->alpha_visc_max);
 }
 
-/* Removes the over-counted part of the self-contribution from rho
- * (kernel_density_bias); since m W(0, h) falls as h^-3, rho_dh gains
- * 3 / h times what rho loses. */
+/* Removes the over-counted part of the self-contribution from rho and
+ * rho_u (kernel_density_bias); since m W(0, h) falls as h^-3, the
+ * h-derivatives gain 3 / h times what the sums lose. */
 static void remove_density_bias(const struct hydro_props *hp, struct part *p) {
   float w0, dw;
   kernel_eval(&hp->kernel, 0.f, &w0, &dw);
@@ -76,6 +78,20 @@ static void remove_density_bias(const struct hydro_props *hp, struct part *p) {
   const float excess = hp->density_bias * p->mass * w0 / (H * H * H);
   p->rho -= excess;
   p->rho_dh += 3.f * excess / p->h;
+  p->rho_u -= excess * p->u;
+  p->rho_u_dh += 3.f * excess * p->u / p->h;
+}
+
+/* The pressure-energy P-bar = (gamma - 1) rho_u as a ratio to
+ * (gamma - 1) rho u, and Hopkins's (2013) grad-h term
+ * h dP-bar/dh / (3 (gamma - 1) n (1 + h/(3 n) dn/dh)), n = wcount, which
+ * makes f_ij = 1 - pressure_gradh / (m_j u_j). */
+static void set_pressure_energy_terms(struct part *p) {
+  const float own = p->rho * p->u;
+  p->pressure_ratio = own > 0.f && p->rho_u > 0.f ? p->rho_u / own : 1.f;
+  const float n_term = 3.f * p->wcount + p->h * p->wcount_dh;
+  p->pressure_gradh =
+      fabsf(n_term) > 1e-3f * p->wcount ? p->h * p->rho_u_dh / n_term : 0.f;
 }
 
 void hydro_end_density(const struct hydro_props *hp, struct part *p,
@@ -93,6 +109,10 @@ void hydro_end_density(const struct hydro_props *hp, struct part *p,
   const float curl[3] = {g[2][1] - g[1][2], g[0][2] - g[2][0],
                          g[1][0] - g[0][1]};
   const float curl2 = curl[0] * curl[0] + curl[1] * curl[1] + curl[2] * curl[2];
+  if (hp->formulation == FORMULATION_PRESSURE_ENERGY)
+    set_pressure_energy_terms(p);
+  else
+    p->pressure_ratio = 1.f;
   hydro_set_pressure(hp, p);
   const float div = fabsf(p->div_v);
   p->balsara = div / (div + sqrtf(curl2) + 1e-4f * p->soundspeed / p->h);

@@ -43,7 +43,9 @@ void hydro_kick(const struct hydro_props *hp, const struct part *p,
 /* The CFL time step 2 CFL H / v_sig_max. */
 double hydro_timestep(const struct hydro_props *hp, const struct part *p);
 
-/* P = (gamma - 1) rho u and c = sqrt(gamma P / rho). */
+/* P = pressure_ratio (gamma - 1) rho u (the ratio is 1 for density-energy
+ * SPH; for pressure-energy SPH the ghost sets it so that P is P-bar) and
+ * c = sqrt(gamma P / rho). */
 void hydro_set_pressure(const struct hydro_props *hp, struct part *p);
 
 #endif

@@ -20,14 +20,15 @@
 static inline float min_f(float a, float b) { return a < b ? a : b; }
 static inline float max_f(float a, float b) { return a > b ? a : b; }
 
-/* Adds neighbour j (mass mj, velocity vj) to i's density sums (Price 2012
- * eqs. 10, 103) and to its velocity gradient, the SPH estimate
+/* Adds neighbour j (mass mj, internal energy uj, velocity vj) to i's
+ * density sums (Price 2012 eqs. 10, 103; the energy-weighted sum of
+ * Hopkins 2013's pressure-energy SPH for P-bar) and to its velocity gradient, the SPH estimate
  * d v^l / d x^k = -(1/rho) sum_j m_j (v_i - v_j)^l dW/dx^k whose trace and
  * antisymmetric part are Price's eqs. 168-169, with i's smoothing
  * length. */
 static inline void iact_density(const struct kernel *k, float r2,
                                 const float dx[3], struct part *pi, float mj,
-                                const float vj[3]) {
+                                float uj, const float vj[3]) {
   const float H_inv = 1.f / (k->gamma * pi->h);
   const float H_inv3 = H_inv * H_inv * H_inv;
   const float r = sqrtf(r2);
@@ -41,6 +42,8 @@ static inline void iact_density(const struct kernel *k, float r2,
   pi->wcount_dh += dW_dh;
   pi->rho += mj * w * H_inv3;
   pi->rho_dh += mj * dW_dh;
+  pi->rho_u += mj * uj * w * H_inv3;
+  pi->rho_u_dh += mj * uj * dW_dh;
 
   if (r2 > 0.f) {
     /* grad_i W = (dW/dr / r) dx */
@@ -85,9 +88,27 @@ static inline float viscous_approach(const struct part *pi,
   return min_f(max_f(dvdx - smooth, dvdx), 0.f);
 }
 
+/* The pressure term's coefficient of grad_i W_ij(h_i) for particle i of a
+ * pair (times m_j in dv_i/dt).  Density-energy SPH (Price 2012 eq. 120):
+ * f_i P_i / rho_i^2, f_i = 1/Omega_i.  Pressure-energy SPH (Hopkins 2013,
+ * with his grad-h terms): (gamma - 1)^2 u_i u_j f_ij / P-bar_i with
+ * f_ij = 1 - pressure_gradh_i / (m_j u_j). */
+static inline float pressure_coefficient(const struct hydro_props *hp,
+                                         const struct part *pi,
+                                         const struct part *pj) {
+  if (hp->formulation == FORMULATION_DENSITY_ENERGY)
+    return pi->pressure / (pi->rho * pi->rho) * pi->f_gradh;
+  const float mu_j = pj->mass * pj->u;
+  if (pi->pressure <= 0.f || mu_j <= 0.f) return 0.f;
+  const float gm1 = hp->gamma - 1.f;
+  const float f_ij = 1.f - pi->pressure_gradh / mu_j;
+  return gm1 * gm1 * pi->u * pj->u * f_ij / pi->pressure;
+}
+
 /* What a force interaction gives both particles of a pair (Price 2012 eqs.
- * 120-121 with the grad-h factors f = 1/Omega; Monaghan 1997 viscosity;
- * Price 2008 conduction).  Requires 0 < r2 < max(H_i, H_j)^2. */
+ * 120-121 with the grad-h factors f = 1/Omega, or Hopkins 2013's
+ * pressure-energy equations; Monaghan 1997 viscosity; Price 2008
+ * conduction).  Requires 0 < r2 < max(H_i, H_j)^2. */
 struct force_terms {
   float acc;        /* a_i -= m_j acc dx, a_j += m_i acc dx */
   float du_i, du_j; /* du_i/dt += m_j du_i, du_j/dt += m_i du_j */
@@ -131,8 +152,8 @@ static inline void force_terms(const struct hydro_props *hp, float r2,
   const float mean_dW_dr_over_r = 0.5f * (dWi_dr_over_r + dWj_dr_over_r);
   const float visc_term = visc * mean_dW_dr_over_r;
 
-  const float P_over_rho2_i = pi->pressure / (pi->rho * pi->rho) * pi->f_gradh;
-  const float P_over_rho2_j = pj->pressure / (pj->rho * pj->rho) * pj->f_gradh;
+  const float P_over_rho2_i = pressure_coefficient(hp, pi, pj);
+  const float P_over_rho2_j = pressure_coefficient(hp, pj, pi);
   t->acc = P_over_rho2_i * dWi_dr_over_r + P_over_rho2_j * dWj_dr_over_r +
            visc_term;
 

@@ -2,10 +2,12 @@
  *
  * Filled once from the parameters (hydro_props_init) and read by every
  * interaction, ghost and time-step function.  The scheme is Price's (2012)
- * density-energy SPH with grad-h terms, Monaghan (1997) signal-velocity
- * viscosity limited by the Balsara (1995) switch, optionally made
- * time-dependent after Morris & Monaghan (1997), and Price (2008)
- * artificial conduction.  docs/swiftsph/hydro.md gives the equations. */
+ * density-energy SPH with grad-h terms (or Hopkins's 2013 pressure-energy
+ * SPH), Monaghan (1997) signal-velocity viscosity limited by the Balsara
+ * (1995) switch, optionally made time-dependent after Morris & Monaghan
+ * (1997) and optionally reconstructing velocities to the pair's midpoint,
+ * and Price (2008) artificial conduction.  docs/swiftsph/hydro.md gives
+ * the equations. */
 #ifndef SWIFTSPH_HYDRO_PROPS_H
 #define SWIFTSPH_HYDRO_PROPS_H
 
@@ -13,8 +15,15 @@
 
 enum viscosity_switch { VISCOSITY_CONSTANT, VISCOSITY_MORRIS_MONAGHAN };
 
+/* What the pressure force is written in: Price's (2012) density-energy
+ * SPH, or Hopkins's (2013) pressure-energy SPH, whose pressure is the
+ * smoothed P-bar = (gamma - 1) sum_j m_j u_j W_ij (smooth across contact
+ * discontinuities, where rho and u jump but P does not). */
+enum hydro_formulation { FORMULATION_DENSITY_ENERGY, FORMULATION_PRESSURE_ENERGY };
+
 struct hydro_props {
   struct kernel kernel;
+  enum hydro_formulation formulation;
   float eta;                /* resolution_eta: h = eta (m/rho)^(1/3) */
   float density_bias;       /* kernel_density_bias(kernel, eta): the part of
                                the self-contribution removed from rho */

@@ -24,6 +24,12 @@ struct part {
   float u_dt;       /* du/dt from the force loop */
   float rho;        /* density */
   float pressure;   /* from the equation of state, set in the ghost */
+  float pressure_ratio; /* P / ((gamma - 1) rho u): 1, or with the
+                           pressure-energy formulation the smoothed
+                           pressure's ratio to the particle's own, kept
+                           while drifts and kicks change rho and u */
+  float pressure_gradh; /* pressure-energy grad-h term: pair factor
+                           f_ij = 1 - pressure_gradh / (m_j u_j) */
   float soundspeed;
   float f_gradh;    /* 1 / Omega, Price (2012) eq. 103 */
   float balsara;    /* Balsara (1995) switch, in [0,1] */
@@ -40,6 +46,8 @@ struct part {
   float wcount;     /* sum_j W(r_ij, h_i): number density */
   float wcount_dh;  /* its derivative with respect to h_i */
   float rho_dh;     /* d rho / d h_i */
+  float rho_u;      /* sum_j m_j u_j W(r_ij, h_i) = P-bar / (gamma - 1) */
+  float rho_u_dh;   /* its derivative with respect to h_i */
 
   long long id;
   integertime_t ti_begin; /* start of the current step */

@@ -31,8 +31,8 @@ static inline void interact_particles(const struct hydro_props *hp, int force,
   const float Hi = gamma * pi->h, Hj = gamma * pj->h;
   const float mdx[3] = {-dx[0], -dx[1], -dx[2]};
   if (!force) {
-    if (ai && r2 < Hi * Hi) iact_density(&hp->kernel, r2, dx, pi, pj->mass, pj->v);
-    if (aj && r2 < Hj * Hj) iact_density(&hp->kernel, r2, mdx, pj, pi->mass, pi->v);
+    if (ai && r2 < Hi * Hi) iact_density(&hp->kernel, r2, dx, pi, pj->mass, pj->u, pj->v);
+    if (aj && r2 < Hj * Hj) iact_density(&hp->kernel, r2, mdx, pj, pi->mass, pi->u, pi->v);
     return;
   }
   const float R = max_f(Hi, Hj);
@@ -157,7 +157,7 @@ self_loop(const struct hydro_props *hp, struct cell *c, integertime_t now,
   for (int i = 0; i < c->count; i++) {
     struct part *pi = cache->p[i];
     const int ai = is_active(pi, now);
-    if (ai && !force) iact_density(&hp->kernel, 0.f, zero, pi, pi->mass, pi->v);
+    if (ai && !force) iact_density(&hp->kernel, 0.f, zero, pi, pi->mass, pi->u, pi->v);
     if (!all && !ai) continue;
     const float xi[3] = {cache->x[i], cache->y[i], cache->z[i]};
     int n = find_hits(cache, all ? i + 1 : 0, c->count, xi[0], xi[1], xi[2],
@@ -346,6 +346,7 @@ int interact_collect_neighbours(const struct cell *c, const double x[3],
     }
     n.r2 = n.dx[0] * n.dx[0] + n.dx[1] * n.dx[1] + n.dx[2] * n.dx[2];
     n.mass = pj->mass;
+    n.u = pj->u;
     if (n.r2 < R * R && list_push(l, n)) return -1;
   }
   return 0;
@@ -357,6 +358,6 @@ void interact_density_from_list(const struct hydro_props *hp, struct part *p,
   hydro_init_density(p);
   for (int n = 0; n < l->count; n++) {
     const struct neighbour *nb = &l->items[n];
-    if (nb->r2 < H2) iact_density(&hp->kernel, nb->r2, nb->dx, p, nb->mass, nb->v);
+    if (nb->r2 < H2) iact_density(&hp->kernel, nb->r2, nb->dx, p, nb->mass, nb->u, nb->v);
   }
 }

@@ -45,6 +45,7 @@ struct neighbour {
   float dx[3]; /* x_i - x_j */
   float r2;
   float mass;
+  float u;
   float v[3];
 };
 
