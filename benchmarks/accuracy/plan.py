@@ -64,7 +64,8 @@ PAIRING = {name for name, params in SCHEMES.items()
            and params["SPH:resolution_eta"] >= 1.4}
 ALL = list(SCHEMES)
 FEW = ["wendland-c2-1.4", "cubic-1.2348", "swift-minimal",
-       "wendland-c2-1.4-lattice", "wendland-c2-1.4-no-reconstruction"]
+       "wendland-c2-1.4-lattice", "wendland-c2-1.4-no-reconstruction",
+       "wendland-c2-1.2348"]
 # The schemes that also run at the scenes' convergence resolutions: the
 # shipped one and its closest rival.
 CONVERGE = ["wendland-c2-1.4", "cubic-1.2348"]
