@@ -87,7 +87,10 @@ void phys_hydro_defaults(struct hydro_props *hp, const char *kernel) {
   struct params *p = table_defaults();
   memset(hp, 0, sizeof *hp);
   if (kernel_from_name(kernel, &hp->kernel, &err)) die("kernel", err.msg);
-  hp->formulation = FORMULATION_DENSITY_ENERGY; /* SPH:formulation's default */
+  hp->formulation =
+      strcmp(params_string(p, "SPH:formulation"), "pressure_energy") == 0
+          ? FORMULATION_PRESSURE_ENERGY
+          : FORMULATION_DENSITY_ENERGY;
   hp->eta = sph(p, "resolution_eta");
   hp->density_bias = (float)kernel_density_bias(&hp->kernel, hp->eta);
   hp->h_tolerance = sph(p, "h_tolerance");

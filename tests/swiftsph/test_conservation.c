@@ -87,7 +87,8 @@ static struct run_result run_uniform(const char *cfl, const char *dt_max,
       "SPH:resolution_eta:1.2348", "Scene:arrangement:lattice", cfl, dt_max,
       formulation};
   struct app_run run;
-  phys_scene_start(&run, "uniform", 1, overrides, 9);
+  phys_scene_start(&run, "uniform", 1, overrides,
+                   (int)(sizeof overrides / sizeof overrides[0]));
   struct engine *e = &run.engine;
   double p0[3], p[3];
   const double E0 = total_energy(e, p0), P = momentum_scale(&e->space);
@@ -105,15 +106,16 @@ static struct run_result run_uniform(const char *cfl, const char *dt_max,
   } while (rc == 1);
   r.steps = e->step;
   printf("%s, %s, %s: %lld steps, bins %d..%d, max |dE|/E %.3e, max "
-         "|dp|/sum(m|v|) %.3e\n", formulation, cfl, dt_max, r.steps, r.bin_lo, r.bin_hi, r.energy_error,
-         r.momentum_error);
+         "|dp|/sum(m|v|) %.3e\n", formulation, cfl, dt_max, r.steps, r.bin_lo,
+         r.bin_hi, r.energy_error, r.momentum_error);
   phys_scene_stop(&run);
   return r;
 }
 
 int main(void) {
   const struct run_result fine =
-      run_uniform("SPH:CFL_condition:0.05", "TimeIntegration:dt_max:1", DENSITY_ENERGY);
+      run_uniform("SPH:CFL_condition:0.05", "TimeIntegration:dt_max:1",
+                  DENSITY_ENERGY);
   PHYS_CHECK(fine.steps >= 200, "only %lld steps", fine.steps);
   PHYS_CHECK(fine.bin_hi > fine.bin_lo, "a single time bin (%d) was used",
              fine.bin_lo);
@@ -123,7 +125,8 @@ int main(void) {
              fine.momentum_error);
 
   const struct run_result coarse =
-      run_uniform("SPH:CFL_condition:0.1", "TimeIntegration:dt_max:1", DENSITY_ENERGY);
+      run_uniform("SPH:CFL_condition:0.1", "TimeIntegration:dt_max:1",
+                  DENSITY_ENERGY);
   const double e_ratio = coarse.energy_error / fine.energy_error;
   const double p_ratio = coarse.momentum_error / fine.momentum_error;
   printf("halving the step: energy error / %.2f, momentum error / %.2f\n",

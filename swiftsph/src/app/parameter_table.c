@@ -50,10 +50,10 @@ static const struct param_spec table[] = {
      "time between lines of statistics.txt (0: only the first)"},
 
     /* Wendland C2 at eta 1.4 (83 neighbours), not SWIFT's cubic spline at
-     * 1.2348 (48): from glasses the sod error converges at order 0.79
-     * against 0.69 and the Gresho vortex's error is lower at every
-     * resolution (docs/results/accuracy.md; the Sedov peak at 64^3 is 2.59
-     * against 2.70); the cubic spline pairs at 1.4 (swiftsph/analysis/
+     * 1.2348 (48): from glasses the sod error converges at order 0.76
+     * against 0.68 and the Gresho vortex's error is lower at every
+     * resolution (docs/results/accuracy.md; the Sedov peak at 64^3 is 2.74
+     * against 2.80); the cubic spline pairs at 1.4 (swiftsph/analysis/
      * pairing.py), Wendland kernels do not (Dehnen & Aly 2012).
      * docs/swiftsph/hydro.md gives the figures. */
     {"SPH:kernel", PARAM_STRING, "wendland_c2", ANY,

@@ -22,10 +22,12 @@ static inline float max_f(float a, float b) { return a > b ? a : b; }
 
 /* Adds neighbour j (mass mj, internal energy uj, velocity vj) to i's
  * density sums (Price 2012 eqs. 10, 103; the energy-weighted sum of
- * Hopkins 2013's pressure-energy SPH for P-bar) and to its velocity gradient, the SPH estimate
+ * Hopkins 2013's pressure-energy SPH for P-bar) and to its velocity
+ * gradient, the SPH estimate
  * d v^l / d x^k = -(1/rho) sum_j m_j (v_i - v_j)^l dW/dx^k whose trace and
- * antisymmetric part are Price's eqs. 168-169, with i's smoothing
- * length. */
+ * antisymmetric part are Price's eqs. 168-169, with i's smoothing length.
+ * The energy-weighted sums are kept for either formulation: two
+ * multiply-adds beside the kernel evaluation, cheaper than a branch. */
 static inline void iact_density(const struct kernel *k, float r2,
                                 const float dx[3], struct part *pi, float mj,
                                 float uj, const float vj[3]) {
