@@ -303,8 +303,14 @@ static int has_pattern(const unsigned char *p, size_t size) {
   return 1;
 }
 
-static const size_t data_sizes[] = {1, 3, 7, 16, 17, 33, 100, 4096, 65536};
+/* Both sides of the 8 bytes kept inside a task, and arena sizes. */
+static const size_t data_sizes[] = {1, 3, 4, 7, 8, 9, 16, 17, 33, 100, 4096, 65536};
 #define NR_DATA_SIZES (sizeof data_sizes / sizeof data_sizes[0])
+
+/* The alignment qsched_addtask promises: for any object of that size. */
+static int aligned_for(const void *p, size_t size) {
+  return (uintptr_t)p % (size <= 8 ? 8 : 16) == 0;
+}
 
 struct data_ctx {
   struct qsched *s;
@@ -321,13 +327,13 @@ static void data_fun(void *ctx, int type, void *data) {
   if (type == (int)NR_DATA_SIZES) {
     CHECK(data == NULL);
   } else {
-    CHECK(data != NULL && (uintptr_t)data % 16 == 0);
+    CHECK(data != NULL && aligned_for(data, data_sizes[type]));
     CHECK(data != NULL && has_pattern(data, data_sizes[type]));
   }
   atomic_fetch_add(&dc->seen, 1);
 }
 
-/* addtask copies the data into 16-byte aligned storage: changing or freeing
+/* addtask copies the data into aligned storage: changing or freeing
  * the original afterwards does not matter; tasks get the copy. */
 static void test_task_data_copy(void) {
   static struct data_ctx dc;
@@ -343,7 +349,7 @@ static void test_task_data_copy(void) {
     memset(orig, 0, size);
     unsigned char *copy = qsched_task_data(dc.s, dc.ids[k]);
     CHECK(copy != NULL && copy != orig);
-    CHECK(copy != NULL && (uintptr_t)copy % 16 == 0);
+    CHECK(copy != NULL && aligned_for(copy, size));
     CHECK(copy != NULL && has_pattern(copy, size));
     free(orig);
   }
@@ -1264,7 +1270,8 @@ static qsched_task_t add_dyn(struct dyn_ctx *dc, int type, int slot, unsigned in
   return t;
 }
 
-/* Creates 10 -> 11 -> 12(skipped) -> 13 -> q; 10 locks res, 11 uses it. */
+/* Creates 10 -> 11 -> 12(skipped) -> 13 -> q; 10 locks res, 11 uses it;
+ * then a skipped task whose payload is too large for the task itself. */
 static void dyn_parent(struct dyn_ctx *dc) {
   qsched_task_t d[4];
   for (int i = 0; i < 4; i++) d[i] = add_dyn(dc, DYN_RECORD, 10 + i, i == 2 ? QSCHED_TASK_SKIP : 0);
@@ -1275,6 +1282,13 @@ static void dyn_parent(struct dyn_ctx *dc) {
   CHECK_EQ(qsched_nr_tasks(dc->s), dc->nr_static + 4);
   int *copy = qsched_task_data(dc->s, d[1]);
   CHECK(copy != NULL && *copy == 11);
+  /* A payload too large for the task itself goes to the thread's arena. */
+  double big[5] = {1, 2, 3, 4, 5};
+  qsched_task_t b = qsched_addtask(dc->s, DYN_RECORD, QSCHED_TASK_SKIP, big, sizeof big, 1);
+  CHECK(b >= 0);
+  double *big_copy = qsched_task_data(dc->s, b);
+  CHECK(big_copy != NULL && big_copy != big && (uintptr_t)big_copy % 16 == 0);
+  CHECK(big_copy != NULL && big_copy[0] == 1 && big_copy[4] == 5);
 }
 
 /* after already ready (r), running (p itself) or done (z): STARTED. */
@@ -1338,7 +1352,8 @@ static void dyn_fun(void *ctx, int type, void *data) {
 }
 
 /* Static p(0) -> q(1), t(2) locking res like dynamic task 10.  p creates
- * 10 -> 11 -> 12(skipped) -> 13 -> q. */
+ * 10 -> 11 -> 12(skipped) -> 13 -> q, and a skipped task with a large
+ * payload. */
 static void test_dynamic_children(void) {
   static struct dyn_ctx dc;
   dc.s = create_ok(3, QSCHED_FLAG_NONE);
@@ -1355,10 +1370,10 @@ static void test_dynamic_children(void) {
     CHECK(ran_before(0, 10) && ran_before(10, 11) && ran_before(11, 13));
     CHECK(ran_before(13, 1) && ran_once(2) && !overlapped(2, 10));
     CHECK_EQ(total_runs(), 6);
-    /* The 4 tasks p created keep their ids until the graph changes or runs. */
-    CHECK_EQ(qsched_nr_tasks(dc.s), 3 + 4);
+    /* The 5 tasks p created keep their ids until the graph changes or runs. */
+    CHECK_EQ(qsched_nr_tasks(dc.s), 3 + 5);
     CHECK(qsched_task_data(dc.s, 3) != NULL);
-    CHECK(qsched_task_data(dc.s, 3 + 4) == NULL);
+    CHECK(qsched_task_data(dc.s, 3 + 5) == NULL);
   }
   /* Adding a task outside a run drops them: the new id follows the static ones. */
   CHECK_EQ(add_dyn(&dc, DYN_RECORD, 3, 0), 3);

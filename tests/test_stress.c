@@ -442,7 +442,8 @@ static void unmark_locks(int x) {
 /* The node index in a task's data, or -1 if the data is not as submitted. */
 static int node_of(const void *data) {
   struct payload p;
-  if (data == NULL || (uintptr_t)data % 16 != 0) return -1;
+  /* Aligned as qsched_addtask promises: 8 bytes for a payload of up to 8. */
+  if (data == NULL || (uintptr_t)data % (sizeof p <= 8 ? 8 : 16) != 0) return -1;
   memcpy(&p, data, sizeof p);
   if (p.node < 0 || p.node >= g.nr_nodes) return -1;
   struct payload want = payload_of(p.node);

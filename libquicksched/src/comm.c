@@ -97,7 +97,7 @@ int qs_comm_prepare(struct qsched *s, int nr_threads) {
 }
 
 static int post(const struct qs_task *t, MPI_Request *req) {
-  const struct comm_spec *m = t->data;
+  const struct comm_spec *m = qs_task_data(t);
   int rc = t->type == QSCHED_TYPE_SEND
                ? MPI_Isend(m->buf, m->count, m->type, m->peer, m->tag, m->comm, req)
                : MPI_Irecv(m->buf, m->count, m->type, m->peer, m->tag, m->comm, req);

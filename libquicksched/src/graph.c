@@ -19,9 +19,36 @@
 
 static pthread_mutex_t dynamic_id_lock = PTHREAD_MUTEX_INITIALIZER;
 
-static struct qs_task *init_task(struct qsched *s, int id, int type, unsigned int flags,
-                                 void *data, int64_t cost) {
+/* Copy size bytes (at most QS_INLINE_PAYLOAD) to dst: the sizes of an int
+ * and of a pointer as fixed-size copies, which compile to one move. */
+static inline void copy_small(unsigned char *dst, const void *src, size_t size) {
+  if (size == 8)
+    memcpy(dst, src, 8);
+  else if (size == 4)
+    memcpy(dst, src, 4);
+  else
+    memcpy(dst, src, size);
+}
+
+/* A copy of a payload too large for the task itself; NULL when out of
+ * memory. */
+static void *arena_copy(struct qs_arena *a, const void *data, size_t size) {
+  void *copy = qs_arena_alloc(a, size);
+  if (copy) memcpy(copy, data, size);
+  return copy;
+}
+
+/* Task id gets its fields and its payload: in itself when small, else
+ * big_copy (arena_copy's). */
+static inline struct qs_task *init_task(struct qsched *s, int id, int type, unsigned int flags,
+                                        const void *data, size_t size, void *big_copy,
+                                        int64_t cost) {
   struct qs_task *t = qs_task(s, id);
+  t->payload.ptr = big_copy;
+  if (size && size <= QS_INLINE_PAYLOAD) {
+    copy_small(t->payload.bytes, data, size);
+    flags |= QS_TASK_INLINE;
+  }
   t->type = type;
   t->flags = flags;
   atomic_init(&t->wait, 0);
@@ -31,22 +58,15 @@ static struct qs_task *init_task(struct qsched *s, int id, int type, unsigned in
   atomic_init(&t->first_queue, -1);
   t->weight = cost;
   t->edges = NULL;
-  t->data = data;
   qs_aux(s, id)->cost = cost;
   return t;
 }
 
-static void *copy_data(struct qs_arena *a, const void *data, size_t size) {
-  if (size == 0) return NULL;
-  void *copy = qs_arena_alloc(a, size);
-  if (copy) memcpy(copy, data, size);
-  return copy;
-}
-
 /* Static task id (whose slot exists) is filled in and counted. */
-static qsched_task_t commit_static_task(struct qsched *s, int id, int type, unsigned int flags,
-                                        void *data, int64_t cost) {
-  init_task(s, id, type, flags, data, cost);
+static inline qsched_task_t add_static_task_at(struct qsched *s, int id, int type,
+                                               unsigned int flags, const void *data,
+                                               size_t size, void *big_copy, int64_t cost) {
+  init_task(s, id, type, flags, data, size, big_copy, cost);
   s->nr_static = id + 1;
   atomic_store_explicit(&s->nr_tasks, id + 1, memory_order_relaxed);
   s->graph_dirty = true;
@@ -54,15 +74,15 @@ static qsched_task_t commit_static_task(struct qsched *s, int id, int type, unsi
   return id;
 }
 
-/* A task with data to copy, or the first of a storage segment: out of
- * line, so that the common case saves no registers for these calls. */
+/* A task with a payload for the arena, or the first of a storage segment:
+ * out of line, so that the common case saves no registers for these calls. */
 static __attribute__((noinline)) qsched_task_t add_static_task_slow(
     struct qsched *s, int id, int type, unsigned int flags, const void *data, size_t size,
     int64_t cost) {
   if (qs_ensure_task_slot(s, id) != QSCHED_OK) return QSCHED_ERR_NOMEM;
-  void *copy = copy_data(&s->data, data, size);
-  if (size && !copy) return QSCHED_ERR_NOMEM;
-  return commit_static_task(s, id, type, flags, copy, cost);
+  void *big_copy = size > QS_INLINE_PAYLOAD ? arena_copy(&s->data, data, size) : NULL;
+  if (size > QS_INLINE_PAYLOAD && !big_copy) return QSCHED_ERR_NOMEM;
+  return add_static_task_at(s, id, type, flags, data, size, big_copy, cost);
 }
 
 static inline qsched_task_t add_static_task(struct qsched *s, int type, unsigned int flags,
@@ -70,16 +90,16 @@ static inline qsched_task_t add_static_task(struct qsched *s, int type, unsigned
   qs_drop_dynamic(s);
   int id = s->nr_static;
   if (id == INT_MAX) return QSCHED_ERR_NOMEM;
-  if (size || id >= atomic_load_explicit(&s->task_slots, memory_order_acquire))
+  if (size > QS_INLINE_PAYLOAD || id >= atomic_load_explicit(&s->task_slots, memory_order_acquire))
     return add_static_task_slow(s, id, type, flags, data, size, cost);
-  return commit_static_task(s, id, type, flags, NULL, cost);
+  return add_static_task_at(s, id, type, flags, data, size, NULL, cost);
 }
 
 static qsched_task_t add_dynamic_task(struct qsched *s, struct qs_thread *th, int type,
                                       unsigned int flags, const void *data,
                                       size_t size, int64_t cost) {
-  void *copy = copy_data(&th->arena, data, size);
-  if (size && !copy) return QSCHED_ERR_NOMEM;
+  void *big_copy = size > QS_INLINE_PAYLOAD ? arena_copy(&th->arena, data, size) : NULL;
+  if (size > QS_INLINE_PAYLOAD && !big_copy) return QSCHED_ERR_NOMEM;
   if (qs_ivec_reserve(&th->pend_tasks, th->pend_tasks.n + 1) != QSCHED_OK)
     return QSCHED_ERR_NOMEM;
   pthread_mutex_lock(&dynamic_id_lock);
@@ -88,7 +108,8 @@ static qsched_task_t add_dynamic_task(struct qsched *s, struct qs_thread *th, in
   if (err == QSCHED_OK) atomic_store(&s->nr_tasks, id + 1);
   pthread_mutex_unlock(&dynamic_id_lock);
   if (err != QSCHED_OK) return err;
-  struct qs_task *t = init_task(s, id, type, flags | QS_TASK_DYNAMIC | QS_TASK_PENDING, copy, cost);
+  struct qs_task *t = init_task(s, id, type, flags | QS_TASK_DYNAMIC | QS_TASK_PENDING, data,
+                                size, big_copy, cost);
   t->thread = th->id;
   t->weight = th->pend_tasks.n;
   qs_ivec_push(&th->pend_tasks, id);

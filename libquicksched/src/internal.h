@@ -124,6 +124,7 @@ enum qs_task_state_flags {
   QS_TASK_SKIP = QSCHED_TASK_SKIP,
   QS_TASK_DYNAMIC = 1u << 8, /* added during a run */
   QS_TASK_PENDING = 1u << 9, /* dynamic and not yet committed by its creator */
+  QS_TASK_INLINE = 1u << 10, /* its payload lies in payload.bytes */
 };
 
 struct qs_thread;
@@ -148,9 +149,23 @@ struct qs_task {
    * the task's index in its creator's pending list. */
   int64_t weight;
   int *edges; /* its unlocks, then its locks, then its uses */
-  void *data;
+  /* A payload of up to 8 bytes (the commonest: an index or a pointer) is
+   * kept in the task, on the line a run reads anyway, and costs no
+   * allocation; a larger one lies in an arena.  NULL ptr: no payload. */
+  union {
+    void *ptr;
+    _Alignas(8) unsigned char bytes[8];
+  } payload;
 } __attribute__((aligned(QS_CACHE_LINE)));
 _Static_assert(sizeof(struct qs_task) == QS_CACHE_LINE, "a task is one cache line");
+
+/* The largest payload kept in the task itself. */
+#define QS_INLINE_PAYLOAD sizeof(((struct qs_task *)0)->payload.bytes)
+
+/* The task's copy of its payload, as qsched_addtask documents it. */
+static inline void *qs_task_data(const struct qs_task *t) {
+  return t->flags & QS_TASK_INLINE ? (void *)t->payload.bytes : t->payload.ptr;
+}
 
 static inline int *qs_unlocks(const struct qs_task *t) { return t->edges; }
 static inline int *qs_locks(const struct qs_task *t) { return t->edges + t->nr_unlocks; }

@@ -289,7 +289,7 @@ static void execute(struct qsched *s, struct qs_thread *th, int id, struct qs_ta
   }
   struct qs_aux *times = s->flags & QSCHED_FLAG_TIMERS ? qs_aux(s, id) : NULL;
   if (times) times->tic = qs_now_ns() - s->t0_ns;
-  s->fun(s->ctx, t->type, t->data);
+  s->fun(s->ctx, t->type, qs_task_data(t));
   if (times) times->toc = qs_now_ns() - s->t0_ns;
   if (th->pend_tasks.n) qs_commit_dynamic(s, th);
   complete_task(s, th, t, true);

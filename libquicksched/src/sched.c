@@ -160,5 +160,5 @@ int qsched_task_setcost(struct qsched *s, qsched_task_t t, int64_t cost) {
 
 void *qsched_task_data(struct qsched *s, qsched_task_t t) {
   if (!s || t < 0 || t >= atomic_load(&s->nr_tasks)) return NULL;
-  return qs_task(s, t)->data;
+  return qs_task_data(qs_task(s, t));
 }
