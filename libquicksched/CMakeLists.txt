@@ -62,6 +62,13 @@ set_target_properties(quicksched PROPERTIES
   SOVERSION ${PROJECT_VERSION_MAJOR}
   C_VISIBILITY_PRESET hidden
   PUBLIC_HEADER ${QSCHED_GENERATED_INCLUDE}/quicksched.h)
+# Link-time optimisation lets the per-task paths inline across the library's
+# files (one file per concept: queues, runner, resources, graph).
+include(CheckIPOSupported)
+check_ipo_supported(RESULT QSCHED_IPO LANGUAGES C)
+if(QSCHED_IPO)
+  set_property(TARGET quicksched PROPERTY INTERPROCEDURAL_OPTIMIZATION TRUE)
+endif()
 target_compile_definitions(quicksched PRIVATE QSCHED_BUILDING)
 target_include_directories(quicksched
   PUBLIC $<BUILD_INTERFACE:${QSCHED_GENERATED_INCLUDE}>
