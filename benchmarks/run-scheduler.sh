@@ -121,18 +121,25 @@ for ((rep = 1; rep <= reps; rep++)); do
       done
     done
   done
-  # METG and the paper's cases take longer: fewer repetitions of them.
+  # METG and the paper's cases take longer: fewer repetitions of them,
+  # except for the paper's cases on the most threads, where their targets
+  # are, which run every repetition, the two runtimes in turns that swap
+  # places from one repetition to the next (a drift within a repetition
+  # then favours neither).
   if [[ $rep -le $slow_reps ]]; then
     for s in "${systems[@]}"; do
       measure "$rep" "$s" --case stencil_1d --threads 2 --metric metg50_us
     done
-    for threads in "${threads_list[@]}"; do
-      for runtime in qsched openmp; do
-        example_time "$rep" qr qr "$runtime" "$threads" --size "$qr_size" --tile 64
-        example_time "$rep" barnes_hut barnes_hut "$runtime" "$threads" --particles "$bh_particles"
-      done
-    done
   fi
+  runtimes=(qsched openmp)
+  if ((rep % 2 == 0)); then runtimes=(openmp qsched); fi
+  for threads in "${threads_list[@]}"; do
+    if ((rep > slow_reps && threads != threads_list[-1])); then continue; fi
+    for runtime in "${runtimes[@]}"; do
+      example_time "$rep" qr qr "$runtime" "$threads" --size "$qr_size" --tile 64
+      example_time "$rep" barnes_hut barnes_hut "$runtime" "$threads" --particles "$bh_particles"
+    done
+  done
 done
 
 # The scaling model: graphs with measured task costs, replayed on 1..1024

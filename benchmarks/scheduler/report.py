@@ -75,6 +75,7 @@ class Data:
 
     def __init__(self, path):
         self.rows = defaultdict(list)
+        self.by_rep = defaultdict(dict)  # the same values by repetition
         self.nr_rows = 0
         with open(path, newline="") as f:
             for row in csv.DictReader(f):
@@ -85,6 +86,7 @@ class Data:
                 key = (row["system"], row["case"], int(row["threads"]), row["metric"],
                        row.get("param") or "")
                 self.rows[key].append(value)
+                self.by_rep[key][row["rep"]] = value
 
     def params(self, system, case, threads, metric):
         """The params measured, with how many rows each."""
@@ -306,8 +308,15 @@ def plot_conflicts(data, path):
 
 
 def speedup(data, system, case, threads):
-    t1, tp = data.stat(system, case, 1, "seconds"), data.stat(system, case, threads, "seconds")
-    return t1.median / tp.median if t1 and tp else None
+    """Median time on 1 thread over that on `threads`, both taken over the
+    repetitions that measured both (the full suite runs the paper's cases
+    on 1 thread in fewer repetitions, and the machine's speed drifts)."""
+    t1 = data.by_rep.get((system, case, 1, "seconds", ""), {})
+    tp = data.by_rep.get((system, case, threads, "seconds", ""), {})
+    reps = t1.keys() & tp.keys()
+    if not reps:
+        return None
+    return float(np.median([t1[r] for r in reps]) / np.median([tp[r] for r in reps]))
 
 
 def app_tables(data):
