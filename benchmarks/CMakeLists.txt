@@ -17,7 +17,7 @@ python=\"$(BUILD_DIR='${CMAKE_BINARY_DIR}' bash '${CMAKE_SOURCE_DIR}/swiftsph/to
 out='${CMAKE_CURRENT_BINARY_DIR}/accuracy-smoke'
 rm -rf \"$out\"
 BUILD_DIR='${CMAKE_BINARY_DIR}' bash '${CMAKE_SOURCE_DIR}/benchmarks/run-accuracy.sh' --quick --scenes sod --threads 1 --out \"$out\" --swiftsph '$<TARGET_FILE:swiftsph>'
-grep -E '^sod,wendland-c2-1.4,.*,L1_rho,[0-9.e-]+,' \"$out/accuracy.csv\"
+grep -E '^sod,[^,]+,.*,L1_rho,[0-9.e-]+,' \"$out/accuracy.csv\"
 grep -q '^## sod' \"$out/accuracy.md\"")
 set_tests_properties(benchmark_accuracy_smoke PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
                      ENVIRONMENT MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/accuracy-smoke-mpl)

@@ -14,7 +14,7 @@ Pareto plot and the quantity whose convergence order is fitted.
 # The schemes, named by what they set: kernels at two or three neighbour
 # numbers (resolution_eta), and around one of them the viscosity and
 # conduction settings, plus SWIFT's minimal-SPH configuration, all starting
-# from glasses, and the shipped scheme started from lattices and without
+# from glasses, and Wendland C2 at 1.4 started from lattices and without
 # the viscosity's velocity reconstruction.  Every
 # scheme sets all the keys below, so a result stays valid when the shipped
 # defaults change; SHIPPED names the scheme that equals swiftsph's
@@ -54,7 +54,7 @@ SCHEMES = dict(
      scheme("wendland-c2-1.4-no-reconstruction", SPH__kernel="wendland_c2",
             SPH__resolution_eta=1.4, SPH__viscosity_reconstruction=0)])
 
-SHIPPED = "wendland-c2-1.4"
+SHIPPED = "wendland-c2-1.2348"
 # Schemes whose kernel pairs at that neighbour number (a uniform box at
 # rest settling from a perturbed lattice ends with particles in pairs:
 # swiftsph/analysis/pairing.py, ctest scenes_pairing): measured for
@@ -67,8 +67,9 @@ FEW = ["wendland-c2-1.4", "cubic-1.2348", "swift-minimal",
        "wendland-c2-1.4-lattice", "wendland-c2-1.4-no-reconstruction",
        "wendland-c2-1.2348"]
 # The schemes that also run at the scenes' convergence resolutions: the
-# shipped one and its closest rival.
-CONVERGE = ["wendland-c2-1.4", "cubic-1.2348"]
+# shipped one and its closest rivals (the same kernel at 1.4, the default
+# until 2026-12-13, and SWIFT's kernel and neighbour number).
+CONVERGE = ["wendland-c2-1.2348", "wendland-c2-1.4", "cubic-1.2348"]
 
 # Per scene: resolutions (every scheme), convergence (more resolutions, the
 # CONVERGE schemes only), quick (--quick), schemes, metrics, the energy bound

@@ -51,15 +51,15 @@ ${check}")
                        ENVIRONMENT MPLCONFIGDIR=${dir}/matplotlib TIMEOUT 300)
 endfunction()
 
-# Sod at resolution 24 (31 104 particles; 16 is refused: the default
-# kernel is too wide for the light side's 8 particles across) to t = 0.2:
-# ~14 s on one core.  Measured L1(rho) = 0.0145 around x = 1 (glass,
-# density-bias correction; the lattice gave 0.0148 without the correction,
-# docs/swiftsph/scenes.md); the bound 0.022 is 1.5x the measurement, room
-# for the order of floating-point sums to change, while SWIFT's kernel and
-# eta on a lattice (0.025) or a lost pair term would fail.  The energy
-# error measured 7e-5; 1e-3 catches a scheme that stops conserving energy
-# (a missing pair term is > 1%).
+# Sod at resolution 24 (31 104 particles) to t = 0.2: ~10 s on one core.
+# Measured L1(rho) = 0.0134 around x = 1 (glass, density-bias correction,
+# Wendland C2 at 1.2348; 0.0145 at 1.4, and the lattice gave 0.0148
+# without the correction, docs/swiftsph/scenes.md); the bound 0.022 is
+# 1.6x the measurement, room for the order of floating-point sums to
+# change, while SWIFT's kernel and eta on a lattice (0.025) or a lost pair
+# term would fail.  The energy error measured 2.2e-4 (7e-5 at 1.4); 1e-3
+# catches a scheme that stops conserving energy (a missing pair term is
+# > 1%).
 sph_scene_run(sod sod "-P Scene:resolution:24")
 sph_scene_check(sod "'${SCENES_ANALYSIS_DIR}/sod.py' sod_0002.hdf5"
   "below \"$(metric L1_rho)\" 0.022 && below \"$(metric energy_error)\" 1e-3")
@@ -69,9 +69,10 @@ sph_scene_check(sod "'${SCENES_ANALYSIS_DIR}/sod.py' sod_0002.hdf5"
 # 2.9% of it; the kernel smears the shock inward); the bound is 6%, 1.5x
 # the measured offset rounded up.  (At 24^3 the densest bin is one bin
 # further in, 0.325, with the velocity reconstruction of the viscosity;
-# hence 32^3.)  The peak density measured 2.20 (the exact jump to 4 needs
-# far more particles): above 1.5 (2.20 / 1.47) says the shock formed.
-# Energy error measured -1.0e-3; the bound 3e-3 is a gross-failure guard
+# hence 32^3.)  The peak density measured 2.33 (2.20 with Wendland C2 at
+# 1.4; the exact jump to 4 needs far more particles): above 1.5 says the
+# shock formed.  Energy error measured -4.6e-4 (-1.0e-3 at 1.4); the
+# bound 3e-3 is a gross-failure guard
 # below the scene's 0.5% target, wider than Sod's because the blast's
 # particles run on far shorter steps than their neighbours.
 sph_scene_run(sedov sedov "-P Scene:resolution:32")
@@ -99,8 +100,9 @@ sph_scene_check(high_mach_sod
 # ends with many particles much closer than a spacing to a neighbour: the
 # cubic spline at eta 1.4 left 59% of this box closer than 0.5 spacings
 # (44% of a 20^3 box from a perturbed lattice, min 0.01), while Wendland C2
-# at 1.4 and the cubic spline at 1.2348 left none (on the lattice: min 0.83
-# and 0.66; docs/swiftsph/hydro.md).  The bound 1% fails the first and
+# at 1.2348 (the default: min 0.85 here) and 1.4 and the cubic spline at
+# 1.2348 left none (on the lattice, 1.4 and the cubic spline: min 0.83 and
+# 0.66; docs/swiftsph/hydro.md).  The bound 1% fails the first and
 # leaves a stable kernel the noise of a settling box.
 sph_scene_run(pairing uniform
   "-P Scene:resolution:16 -P Scene:velocity_dispersion:0 -P Scene:perturbation:0.2 -P TimeIntegration:time_end:3 -P Snapshots:delta_time:3")

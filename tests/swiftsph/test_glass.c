@@ -2,11 +2,12 @@
  * against what a glass is for, computed here independently by brute force
  * over all pairs (minimum image).
  *
- * For the default kernel (Wendland C2, eta 1.4) and SWIFT's (cubic spline,
- * 1.2348), a 16^3 glass in a periodic unit cube:
+ * For the default kernel (Wendland C2, eta 1.2348), the same at 1.4 (the
+ * default until 2026-12-13) and SWIFT's (cubic spline, 1.2348), a 16^3
+ * glass in a periodic unit cube:
  * 1. Flat density: the relative rms scatter of the SPH number density is
- *    below 1% (measured 0.25% and 0.57%; the random start has 20%, a
- *    lattice 0), and glass_fill's own figure agrees with the one summed
+ *    below 1% (measured 0.35%, 0.26% and 0.57%; the random start has 20%,
+ *    a lattice 0), and glass_fill's own figure agrees with the one summed
  *    here to 1e-9 (both sum the same float kernel values in double).
  * 2. No clumps: no two particles closer than 0.3 mean spacings (measured
  *    0.73 for Wendland C2, 0.39 for the cubic spline, whose flat centre
@@ -15,17 +16,17 @@
  * 3. No preferred direction, which is why the scenes offer it: the
  *    kernel-gradient consistency C_aa = -sum_j V (x_ij)_a dW/dx_a, exactly
  *    1 for a perfect sampling, is within 3% of 1 along each axis
- *    (measured 0.992 and 0.997), and stays above 0.93 after the glass is
- *    stretched twofold along x as a rarefaction stretches it (measured
- *    0.976 and 0.947) - a cubic lattice stretched so gives 0.79 with
- *    Wendland C2 at 1.4 and 0.52 with the cubic spline at 1.2348
- *    (swiftsph/analysis/lattice_gradient.py).
+ *    (measured 0.985, 0.992 and 0.997), and stays above 0.93 after the
+ *    glass is stretched twofold along x as a rarefaction stretches it
+ *    (measured 0.946, 0.976 and 0.947) - a cubic lattice stretched so
+ *    gives 0.51 with Wendland C2 at 1.2348, 0.79 at 1.4 and 0.52 with the
+ *    cubic spline at 1.2348 (swiftsph/analysis/lattice_gradient.py).
  * 4. The density bias table (kernel/density_bias.c): with h solved per
  *    particle as the ghost solves it (n h^3 = eta^3), the mean of rho - 1
  *    on a glass of another seed than the table's, less the table's eps m
- *    W(0, h), is within 3e-4 of 0 for Wendland C2 at 1.4, C4 at 1.6 and
- *    the cubic spline at 1.2348 (interpolated), where the uncorrected
- *    excess is 7.6e-3, 1.6e-3 and -0.3e-3; three seeds scatter by 4e-5.
+ *    W(0, h), is within 3e-4 of 0 for Wendland C2 at 1.2348 and 1.4, C4
+ *    at 1.6 and the cubic spline at 1.2348, where the uncorrected excess is
+ *    1.6e-2, 7.6e-3, 1.6e-3 and -0.3e-3; three seeds scatter by 4e-5.
  *    `test_glass --table` prints the whole table from seed 1.
  * Then region_append in glass mode: a 48 x 16 x 16 region (three tiles of
  * one glass along x) holds the requested particles inside the region, with
@@ -181,7 +182,7 @@ static void print_table(void) {
   static const char *const kernels[] = {"cubic_spline", "quartic_spline",
                                         "quintic_spline", "wendland_c2",
                                         "wendland_c4", "wendland_c6"};
-  static const double etas[] = {1.0, 1.1, 1.2, 1.4, 1.6, 1.8, 2.0, 2.4, 3.0};
+  static const double etas[] = {1.0, 1.1, 1.2, 1.2348, 1.4, 1.6, 1.8, 2.0, 2.4, 3.0};
   for (size_t i = 0; i < sizeof kernels / sizeof kernels[0]; i++) {
     struct kernel k;
     struct sph_error e;
@@ -237,8 +238,10 @@ int main(int argc, char **argv) {
     print_table();
     return 0;
   }
+  check_glass("wendland_c2", 1.2348);
   check_glass("wendland_c2", 1.4);
   check_glass("cubic_spline", 1.2348);
+  check_bias("wendland_c2", 1.2348);
   check_bias("wendland_c2", 1.4);
   check_bias("wendland_c4", 1.6);
   check_bias("cubic_spline", 1.2348);

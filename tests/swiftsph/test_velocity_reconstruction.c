@@ -2,7 +2,7 @@
  * and the viscosity that reconstruction removes (hydro/hydro_iact.h).
  *
  * How: a periodic glass of 20^3 particles in the unit box (Wendland C2,
- * eta 1.4, the defaults), cold gas (u = 1e-9, so the pressure force and
+ * eta 1.4), cold gas (u = 1e-9, so the pressure force and
  * conduction are negligible and du/dt is viscous heating), one engine step
  * with every particle active, once with SPH:viscosity_reconstruction and
  * once without.  Two velocity fields:

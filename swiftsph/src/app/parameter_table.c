@@ -49,13 +49,17 @@ static const struct param_spec table[] = {
     {"Statistics:delta_time", PARAM_DOUBLE, NULL, NON_NEGATIVE, NULL,
      "time between lines of statistics.txt (0: only the first)"},
 
-    /* Wendland C2 at eta 1.4 (83 neighbours), not SWIFT's cubic spline at
-     * 1.2348 (48): from glasses the sod error converges at order 0.76
-     * against 0.68 and the Gresho vortex's error is lower at every
-     * resolution (docs/results/accuracy.md; the Sedov peak at 64^3 is 2.74
-     * against 2.80); the cubic spline pairs at 1.4 (swiftsph/analysis/
-     * pairing.py), Wendland kernels do not (Dehnen & Aly 2012).
-     * docs/swiftsph/hydro.md gives the figures. */
+    /* Wendland C2 at SWIFT's eta 1.2348 (57 neighbours), not SWIFT's
+     * cubic spline (48) nor Wendland C2 at 1.4 (83): from glasses it has
+     * the lowest sod error of the three at n = 32 (0.0108), a Sedov peak
+     * at 64^3 above 2.8 (2.81; cubic 2.80, 1.4: 2.74), the highest Noh
+     * post-shock density (50.8 at n = 64; 1.4: 48.9), and its runs take
+     * 45-95% of their time at 1.4 (the sweep's); at 1.4 the Gresho
+     * vortex's error is lower at a given resolution (about the same for a
+     * given time) and Kelvin-Helmholtz grows faster at n = 64.  The cubic
+     * spline pairs at 1.4 (swiftsph/analysis/pairing.py), Wendland kernels
+     * do not (Dehnen & Aly 2012).  docs/swiftsph/hydro.md and
+     * docs/results/accuracy.md give the figures. */
     {"SPH:kernel", PARAM_STRING, "wendland_c2", ANY,
      "cubic_spline|quartic_spline|quintic_spline|wendland_c2|wendland_c4|"
      "wendland_c6",
@@ -64,7 +68,7 @@ static const struct param_spec table[] = {
      "density_energy|pressure_energy",
      "pressure force: Price (2012) density-energy or Hopkins (2013) "
      "pressure-energy SPH"},
-    {"SPH:resolution_eta", PARAM_DOUBLE, "1.4", 0.5, 5, NULL,
+    {"SPH:resolution_eta", PARAM_DOUBLE, "1.2348", 0.5, 5, NULL,
      "h = eta (m / rho)^(1/3)"},
     {"SPH:h_tolerance", PARAM_DOUBLE, "1e-4", 1e-7, 0.1, NULL,
      "relative tolerance of the smoothing-length solve"},
