@@ -72,9 +72,11 @@ FEW = ["wendland-c2-1.4", "cubic-1.2348", "swift-minimal",
 CONVERGE = ["wendland-c2-1.2348", "wendland-c2-1.4", "cubic-1.2348"]
 
 # Per scene: resolutions (every scheme), convergence (more resolutions, the
-# CONVERGE schemes only), quick (--quick), schemes, metrics, the energy bound
-# (|relative change of the total energy| at the end) and extra -P
-# parameters.
+# CONVERGE schemes only), shipped_only (higher still, the shipped scheme
+# only: where the issue fixes no resolution, how far it is from the target
+# at the highest the machine affords), quick (--quick), schemes, metrics,
+# the energy bound (|relative change of the total energy| at the end) and
+# extra -P parameters.
 SCENES = {
     "sod": {
         "resolutions": [16, 24, 32], "convergence": [48], "quick": [24],
@@ -90,8 +92,8 @@ SCENES = {
                     ("peak_density", "deficit:4", 1 - 2.8 / 4)],
         "energy_bound": 5e-3},
     "noh": {
-        "resolutions": [32, 48], "convergence": [64], "quick": [16],
-        "schemes": FEW,
+        "resolutions": [32, 48], "convergence": [64], "shipped_only": [96, 128, 160],
+        "quick": [16], "schemes": FEW,
         "metrics": [("post_shock_density", "rel:64", 0.10),
                     ("shock_radius", "rel:0.2", 0.05),
                     ("wall_heating_dip", "deficit:1", None)],
@@ -102,8 +104,8 @@ SCENES = {
         "metrics": [("L1_vphi", "abs", None)],
         "energy_bound": 2e-3},
     "kelvin-helmholtz": {
-        "resolutions": [16, 24, 32], "convergence": [64], "quick": [16],
-        "schemes": FEW,
+        "resolutions": [16, 24, 32], "convergence": [64], "shipped_only": [96],
+        "quick": [16], "schemes": FEW,
         "params": {"TimeIntegration:time_end": 1.5},
         "metrics": [("growth_rate_rel_error", "abs", 0.20)],
         "energy_bound": 2e-3},

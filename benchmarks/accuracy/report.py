@@ -22,11 +22,21 @@ import numpy as np
 
 import plan
 
-# The resolution at which each target is judged (the issue's set-ups).
-# Kelvin-Helmholtz: 32, the sweep's highest (the mode already decays there;
-# docs/swiftsph/scenes.md has an n = 64 run).
-TARGET_RESOLUTION = {"sod": 32, "sedov": 64, "noh": 48, "kelvin-helmholtz": 32,
-                     "gresho": None, "square": 32, "high-mach-sod": 32}
+# The resolution at which each target is judged: the issue's set-up where
+# it names one (sod n = 32, Sedov 64^3; square and high-mach-sod, which
+# have no accuracy target, at their highest common resolution).  Noh and
+# Kelvin-Helmholtz, for which the issue names none, are judged at the
+# highest resolution the shipped scheme ran (plan.py's shipped_only);
+# Gresho by its order of convergence only.
+TARGET_RESOLUTION = {"sod": 32, "sedov": 64, "gresho": None, "square": 32,
+                     "high-mach-sod": 32}
+
+
+def target_resolution(runs, scene):
+    if scene in TARGET_RESOLUTION:
+        return TARGET_RESOLUTION[scene]
+    shipped = [k[2] for k in runs if k[0] == scene and k[1] == plan.SHIPPED]
+    return max(shipped) if shipped else None
 
 
 def load(path):
@@ -174,7 +184,7 @@ def targets_section(runs, orders):
              "| scene | n | metric | measured | error | target (error) | holds |",
              "|---|---|---|---|---|---|---|"]
     for scene, spec in plan.SCENES.items():
-        n = TARGET_RESOLUTION.get(scene)
+        n = target_resolution(runs, scene)
         for name, _, target in spec["metrics"] + [("energy_error", "abs", spec["energy_bound"])]:
             if target is None or n is None:
                 continue

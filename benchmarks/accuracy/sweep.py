@@ -57,6 +57,8 @@ def runs_of(quick, scenes, schemes, key_only=False):
             chosen = [(s, n) for n in spec["resolutions"] for s in names]
             chosen += [(s, n) for n in spec.get("convergence", [])
                        for s in plan.CONVERGE if s in names]
+            chosen += [(plan.SHIPPED, n) for n in spec.get("shipped_only", [])
+                       if plan.SHIPPED in names]
             extra = spec.get("params", {})
         out += [(scene, s, n) if key_only else (scene, s, n, extra) for s, n in chosen]
     return out
