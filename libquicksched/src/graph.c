@@ -30,16 +30,19 @@ static inline void copy_small(unsigned char *dst, const void *src, size_t size) 
     memcpy(dst, src, size);
 }
 
-/* A copy of a payload too large for the task itself; NULL when out of
- * memory. */
-static void *arena_copy(struct qs_arena *a, const void *data, size_t size) {
-  void *copy = qs_arena_alloc(a, size);
-  if (copy) memcpy(copy, data, size);
-  return copy;
+/* *big_copy: a copy in a of a payload too large for the task itself, or
+ * NULL for one the task keeps; QSCHED_ERR_NOMEM when a has no room. */
+static int copy_big_payload(struct qs_arena *a, const void *data, size_t size,
+                            void **big_copy) {
+  *big_copy = NULL;
+  if (size <= QS_INLINE_PAYLOAD) return QSCHED_OK;
+  if (!(*big_copy = qs_arena_alloc(a, size))) return QSCHED_ERR_NOMEM;
+  memcpy(*big_copy, data, size);
+  return QSCHED_OK;
 }
 
 /* Task id gets its fields and its payload: in itself when small, else
- * big_copy (arena_copy's). */
+ * big_copy (copy_big_payload's). */
 static inline struct qs_task *init_task(struct qsched *s, int id, int type, unsigned int flags,
                                         const void *data, size_t size, void *big_copy,
                                         int64_t cost) {
@@ -79,9 +82,10 @@ static inline qsched_task_t add_static_task_at(struct qsched *s, int id, int typ
 static __attribute__((noinline)) qsched_task_t add_static_task_slow(
     struct qsched *s, int id, int type, unsigned int flags, const void *data, size_t size,
     int64_t cost) {
-  if (qs_ensure_task_slot(s, id) != QSCHED_OK) return QSCHED_ERR_NOMEM;
-  void *big_copy = size > QS_INLINE_PAYLOAD ? arena_copy(&s->data, data, size) : NULL;
-  if (size > QS_INLINE_PAYLOAD && !big_copy) return QSCHED_ERR_NOMEM;
+  void *big_copy;
+  if (qs_ensure_task_slot(s, id) != QSCHED_OK ||
+      copy_big_payload(&s->data, data, size, &big_copy) != QSCHED_OK)
+    return QSCHED_ERR_NOMEM;
   return add_static_task_at(s, id, type, flags, data, size, big_copy, cost);
 }
 
@@ -98,8 +102,9 @@ static inline qsched_task_t add_static_task(struct qsched *s, int type, unsigned
 static qsched_task_t add_dynamic_task(struct qsched *s, struct qs_thread *th, int type,
                                       unsigned int flags, const void *data,
                                       size_t size, int64_t cost) {
-  void *big_copy = size > QS_INLINE_PAYLOAD ? arena_copy(&th->arena, data, size) : NULL;
-  if (size > QS_INLINE_PAYLOAD && !big_copy) return QSCHED_ERR_NOMEM;
+  void *big_copy;
+  if (copy_big_payload(&th->arena, data, size, &big_copy) != QSCHED_OK)
+    return QSCHED_ERR_NOMEM;
   if (qs_ivec_reserve(&th->pend_tasks, th->pend_tasks.n + 1) != QSCHED_OK)
     return QSCHED_ERR_NOMEM;
   pthread_mutex_lock(&dynamic_id_lock);

@@ -182,13 +182,14 @@ static void print_table(void) {
   static const char *const kernels[] = {"cubic_spline", "quartic_spline",
                                         "quintic_spline", "wendland_c2",
                                         "wendland_c4", "wendland_c6"};
-  static const double etas[] = {1.0, 1.1, 1.2, 1.2348, 1.4, 1.6, 1.8, 2.0, 2.4, 3.0};
+  int nr_etas;
+  const double *etas = kernel_density_bias_etas(&nr_etas);
   for (size_t i = 0; i < sizeof kernels / sizeof kernels[0]; i++) {
     struct kernel k;
     struct sph_error e;
     kernel_from_name(kernels[i], &k, &e);
     printf("%-15s", kernels[i]);
-    for (size_t j = 0; j < sizeof etas / sizeof etas[0]; j++) {
+    for (int j = 0; j < nr_etas; j++) {
       double excess, self;
       glass_bias(&k, etas[j], 1, &excess, &self);
       printf(" %.5f", excess / self);

@@ -33,6 +33,11 @@ static const double eps[][POINTS] = {
                             0.00882, 0.00865, 0.00906, 0.01145, 0.01562},
 };
 
+const double *kernel_density_bias_etas(int *count) {
+  *count = POINTS;
+  return etas;
+}
+
 double kernel_density_bias(const struct kernel *k, double eta) {
   const double *row = eps[k->type];
   if (eta <= etas[0]) return row[0];

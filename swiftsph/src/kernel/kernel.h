@@ -75,6 +75,9 @@ double kernel_neighbour_number(const struct kernel *k, double eta);
  * excess of 0.76%. */
 double kernel_density_bias(const struct kernel *k, double eta);
 
+/* The etas at which that table is measured, ascending; *count of them. */
+const double *kernel_density_bias_etas(int *count);
+
 /* Sets *w = w(u) and *dw_du = dw/du at u = r / H >= 0.  Both are exactly 0
  * for u >= 1 (and for a NaN u).  u must not be negative: it is a distance
  * ratio, and a negative one would index before the table.  The self
