@@ -18,7 +18,8 @@ Pareto plot and the quantity whose convergence order is fitted.
 # the viscosity's velocity reconstruction.  Every
 # scheme sets all the keys below, so a result stays valid when the shipped
 # defaults change; SHIPPED names the scheme that equals swiftsph's
-# defaults (parameter_table.c), the one the targets are judged on.
+# defaults (parameter_table.c), the one the targets are judged on unless
+# a scene's own defaults change it (SCENES' "shipped", shipped() below).
 BASE = {"SPH:kernel": "cubic_spline", "SPH:resolution_eta": 1.2348,
         "SPH:viscosity_switch": "morris_monaghan", "SPH:viscosity_alpha": 0.8,
         "SPH:viscosity_alpha_max": 2.0, "SPH:viscosity_reconstruction": 1,
@@ -63,6 +64,11 @@ PAIRING = {name for name, params in SCHEMES.items()
            if params["SPH:kernel"] == "cubic_spline"
            and params["SPH:resolution_eta"] >= 1.4}
 ALL = list(SCHEMES)
+# More neighbours for the shear flows alone (the kelvin-helmholtz scene's
+# defaults); not in ALL: the shock scenes' targets rule it out already at
+# 1.4 (Sedov's peak density).
+SCHEMES.update([scheme("wendland-c2-1.8", SPH__kernel="wendland_c2",
+                       SPH__resolution_eta=1.8)])
 FEW = ["wendland-c2-1.4", "cubic-1.2348", "swift-minimal",
        "wendland-c2-1.4-lattice", "wendland-c2-1.4-no-reconstruction",
        "wendland-c2-1.2348"]
@@ -72,11 +78,13 @@ FEW = ["wendland-c2-1.4", "cubic-1.2348", "swift-minimal",
 CONVERGE = ["wendland-c2-1.2348", "wendland-c2-1.4", "cubic-1.2348"]
 
 # Per scene: resolutions (every scheme), convergence (more resolutions, the
-# CONVERGE schemes only), shipped_only (higher still, the shipped scheme
-# only: where the issue fixes no resolution, how far it is from the target
-# at the highest the machine affords), quick (--quick), schemes, metrics,
-# the energy bound (|relative change of the total energy| at the end) and
-# extra -P parameters.
+# CONVERGE schemes and the scene's shipped scheme), shipped_only (higher
+# still, SHIPPED only: where the issue fixes no resolution, how far the
+# global defaults are from the target at the highest the machine affords),
+# quick (--quick), schemes, metrics, the energy bound (|relative change of
+# the total energy| at the end), extra -P parameters, and shipped: the
+# scheme equal to the scene's own defaults where they change SHIPPED's
+# (scenes.c), on which the scene's targets are judged.
 SCENES = {
     "sod": {
         "resolutions": [16, 24, 32], "convergence": [48], "quick": [24],
@@ -105,7 +113,8 @@ SCENES = {
         "energy_bound": 2e-3},
     "kelvin-helmholtz": {
         "resolutions": [16, 24, 32], "convergence": [64], "shipped_only": [96],
-        "quick": [16], "schemes": FEW,
+        "quick": [16], "schemes": FEW + ["wendland-c2-1.6", "wendland-c2-1.8"],
+        "shipped": "wendland-c2-1.8",
         "params": {"TimeIntegration:time_end": 1.5},
         "metrics": [("growth_rate_rel_error", "abs", 0.20)],
         "energy_bound": 2e-3},
@@ -121,12 +130,17 @@ SCENES = {
         "energy_bound": 5e-3},
 }
 
-# --quick: one short run per scene (a smoke test of the whole chain).
-QUICK_SCHEMES = [SHIPPED]
+# --quick: one short run per scene, of its shipped scheme (a smoke test of
+# the whole chain).
 QUICK_PARAMS = {"kelvin-helmholtz": {"TimeIntegration:time_end": 0.3},
                 "square": {"TimeIntegration:time_end": 0.3},
                 "gresho": {"TimeIntegration:time_end": 0.3},
                 "high-mach-sod": {"TimeIntegration:time_end": 0.002}}
+
+
+def shipped(scene):
+    """The scheme equal to swiftsph's defaults for this scene."""
+    return SCENES[scene].get("shipped", SHIPPED)
 
 
 def error_of(kind, value):

@@ -26,7 +26,7 @@ import plan
 # it names one (sod n = 32, Sedov 64^3; square and high-mach-sod, which
 # have no accuracy target, at their highest common resolution).  Noh and
 # Kelvin-Helmholtz, for which the issue names none, are judged at the
-# highest resolution the shipped scheme ran (plan.py's shipped_only);
+# highest resolution the scene's shipped scheme ran (plan.py);
 # Gresho by its order of convergence only.
 TARGET_RESOLUTION = {"sod": 32, "sedov": 64, "gresho": None, "square": 32,
                      "high-mach-sod": 32}
@@ -35,7 +35,7 @@ TARGET_RESOLUTION = {"sod": 32, "sedov": 64, "gresho": None, "square": 32,
 def target_resolution(runs, scene):
     if scene in TARGET_RESOLUTION:
         return TARGET_RESOLUTION[scene]
-    shipped = [k[2] for k in runs if k[0] == scene and k[1] == plan.SHIPPED]
+    shipped = [k[2] for k in runs if k[0] == scene and k[1] == plan.shipped(scene)]
     return max(shipped) if shipped else None
 
 
@@ -45,6 +45,7 @@ def load(path):
         for row in csv.DictReader(f):
             key = (row["scene"], row["scheme"], int(row["resolution"]))
             run = runs.setdefault(key, {"wall_s": float(row["wall_s"]),
+                                        "revision": row.get("revision", ""),
                                         "particles": int(row["particles"]),
                                         "steps": int(row["steps"]),
                                         "threads": int(row["threads"]),
@@ -106,7 +107,7 @@ def plot_pareto(scene, runs, metric, front, path):
         ks.sort(key=lambda k: k[2])
         xs = [runs[k]["wall_s"] for k in ks]
         ys = [runs[k]["error"].get(metric, math.nan) for k in ks]
-        shipped = scheme == plan.SHIPPED
+        shipped = scheme == plan.shipped(scene)
         ax.plot(xs, ys, "k-o" if shipped else "-o", ms=4, lw=1.5 if shipped else 0.8,
                 label=scheme + (" (shipped)" if shipped else "") +
                 (" †pairs" if scheme in plan.PAIRING else ""))
@@ -130,7 +131,7 @@ def plot_pareto(scene, runs, metric, front, path):
 def scene_section(scene, runs, png_dir, md_dir):
     spec = plan.SCENES[scene]
     metrics = [m[0] for m in spec["metrics"]]
-    keys = sorted((k for k in runs if k[0] == scene), key=lambda k: (k[1] != plan.SHIPPED, k[1], k[2]))
+    keys = sorted((k for k in runs if k[0] == scene), key=lambda k: (k[1] != plan.shipped(scene), k[1], k[2]))
     if not keys:
         return [f"## {scene}", "", "No runs in the CSV.", ""], {}
     lines = [f"## {scene}", ""]
@@ -176,9 +177,17 @@ def scene_section(scene, runs, png_dir, md_dir):
     return lines, orders
 
 
+def label(scene):
+    """The scene's name in the targets table, with its own scheme when its
+    defaults are not swiftsph's global ones."""
+    own = plan.shipped(scene)
+    return scene if own == plan.SHIPPED else f"{scene} (`{own}`)"
+
+
 def targets_section(runs, orders):
     lines = ["## Targets", "",
-             f"Judged on the shipped scheme (`{plan.SHIPPED}`, swiftsph's defaults) at "
+             f"Judged on the shipped scheme (`{plan.SHIPPED}`, swiftsph's defaults; "
+             "a scene whose own defaults differ names its scheme in the first column) at "
              "the scene's target resolution (convergence orders over all its "
              "resolutions).", "",
              "| scene | n | metric | measured | error | target (error) | holds |",
@@ -188,18 +197,18 @@ def targets_section(runs, orders):
         for name, _, target in spec["metrics"] + [("energy_error", "abs", spec["energy_bound"])]:
             if target is None or n is None:
                 continue
-            r = runs.get((scene, plan.SHIPPED, n))
+            r = runs.get((scene, plan.shipped(scene), n))
             if r is None:
-                lines.append(f"| {scene} | {n} | {name} | not run | | ≤ {fmt(target)} | – |")
+                lines.append(f"| {label(scene)} | {n} | {name} | not run | | ≤ {fmt(target)} | – |")
                 continue
             err = r["error"].get(name, math.nan)
             holds = "yes" if err <= target else "NO"
-            lines.append(f"| {scene} | {n} | {name} | {fmt(r['value'].get(name, math.nan))} | "
+            lines.append(f"| {label(scene)} | {n} | {name} | {fmt(r['value'].get(name, math.nan))} | "
                          f"{fmt(err)} | ≤ {fmt(target)} | {holds} |")
     for scene, metric, minimum in (("sod", "L1_rho", 0.7), ("gresho", "L1_vphi", 0.5)):
-        o = orders.get(scene, {}).get(plan.SHIPPED, {}).get(metric, math.nan)
+        o = orders.get(scene, {}).get(plan.shipped(scene), {}).get(metric, math.nan)
         holds = "yes" if o >= minimum else ("NO" if math.isfinite(o) else "–")
-        lines.append(f"| {scene} | all | order of {metric} | {fmt(o, 2)} | | ≥ {minimum} | {holds} |")
+        lines.append(f"| {label(scene)} | all | order of {metric} | {fmt(o, 2)} | | ≥ {minimum} | {holds} |")
     lines.append("")
     return lines
 
@@ -219,7 +228,7 @@ def stability_section(runs):
         ok = all(runs[k]["value"].get("snapshots_ok") == 1 for k in ks)
         worst = max(runs[k]["error"].get("energy_error", math.nan) for k in ks)
         shipped = [runs[k]["error"].get("energy_error", math.nan) for k in ks
-                   if k[1] == plan.SHIPPED]
+                   if k[1] == plan.shipped(scene)]
         over = [f"{k[1]} n={k[2]}" for k in ks
                 if runs[k]["error"].get("energy_error", 0) > spec["energy_bound"]]
         lines.append(f"| {scene} | {len(ks)} | {'yes' if ok else 'NO'} | {fmt(worst, 2)} | "
@@ -249,6 +258,11 @@ def main():
              "whole runs measured one after another, not side by side: read them as "
              "costs to within the machine's noise (tens of percent).  Schemes: "
              "benchmarks/accuracy/plan.py.", ""]
+    revisions = collections.Counter(r["revision"] or "unrecorded" for r in runs.values())
+    lines += ["Source revisions of the runs (a sweep reuses earlier runs with the "
+              "same arguments): " +
+              ", ".join(f"{rev} ({count} runs)" for rev, count in sorted(revisions.items())) +
+              ".", ""]
     body, all_orders = [], {}
     for scene in plan.SCENES:
         section, orders = scene_section(scene, runs, png_dir, md_dir)

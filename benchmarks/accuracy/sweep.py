@@ -4,15 +4,18 @@ Each run is one swiftsph process in RUNS/SCENE/SCHEME-nN/ (RUNS =
 OUT/accuracy-runs): `swiftsph --scene SCENE -t THREADS -P ...`, timed by
 the wall clock around the process, then the scene's analysis script
 (swiftsph/analysis/) on the last snapshot and check_snapshot.py on every
-snapshot.  The run's results go to result.json beside it; a later sweep
-reuses a result whose command line is the same (so a sweep can be resumed
-or extended, --fresh runs the chosen runs again) and deletes the snapshots
-but the last.  --scenes and --schemes choose what runs; accuracy.csv gets
+snapshot.  The run's results go to result.json beside it, with the
+source tree's git revision when it ran (`revision`); a later sweep reuses a
+result whose swiftsph arguments are the same, whatever the program's path
+(so a sweep can be resumed or extended with a rebuilt program: accuracy.md
+lists the revisions; --fresh runs the chosen runs again), and deletes the
+snapshots but the last.  --scenes and --schemes choose what runs; accuracy.csv gets
 one row per metric of every run of the plan that has a result (of this
 sweep or an earlier one with the same options):
 
   scene,scheme,kernel,eta,viscosity,reconstruction,diffusion,arrangement,
-  resolution,particles,threads,wall_s,steps,metric,value,error,target
+  resolution,particles,threads,wall_s,steps,metric,value,error,target,
+  revision
 
 with `error` from the value as plan.py defines it.  Besides the scene's
 metrics every run has energy_error (target: the scene's bound) and
@@ -39,7 +42,7 @@ ANALYSIS = os.path.join(HERE, "..", "..", "swiftsph", "analysis")
 COLUMNS = ["scene", "scheme", "kernel", "eta", "viscosity", "reconstruction",
            "diffusion",
            "arrangement", "resolution", "particles", "threads", "wall_s", "steps", "metric",
-           "value", "error", "target"]
+           "value", "error", "target", "revision"]
 
 
 def runs_of(quick, scenes, schemes, key_only=False):
@@ -50,13 +53,15 @@ def runs_of(quick, scenes, schemes, key_only=False):
     for scene in scenes:
         spec = plan.SCENES[scene]
         if quick:
-            chosen = [(s, n) for s in plan.QUICK_SCHEMES for n in spec["quick"]]
+            chosen = [(plan.shipped(scene), n) for n in spec["quick"]]
             extra = plan.QUICK_PARAMS.get(scene, spec.get("params", {}))
         else:
             names = [s for s in spec["schemes"] if not schemes or s in schemes]
             chosen = [(s, n) for n in spec["resolutions"] for s in names]
+            converge = plan.CONVERGE + [plan.shipped(scene)] * (
+                plan.shipped(scene) not in plan.CONVERGE)
             chosen += [(s, n) for n in spec.get("convergence", [])
-                       for s in plan.CONVERGE if s in names]
+                       for s in converge if s in names]
             chosen += [(plan.SHIPPED, n) for n in spec.get("shipped_only", [])
                        if plan.SHIPPED in names]
             extra = spec.get("params", {})
@@ -143,7 +148,7 @@ def run_one(args, python, scene, scheme, n, extra, execute):
     if os.path.exists(result_path) and not (execute and args.fresh):
         with open(result_path) as f:
             result = json.load(f)
-        if result.get("command") == cmd:
+        if result.get("command", [None])[1:] == cmd[1:]:
             return mark_refused(result, directory)
     if not execute:
         return None
@@ -158,7 +163,8 @@ def run_one(args, python, scene, scheme, n, extra, execute):
     wall = time.perf_counter() - start
     metrics, ok = analyse(python, scene, directory)
     particles, steps, _ = read_log(directory)
-    result = mark_refused({"command": cmd, "returncode": rc, "wall_s": wall,
+    result = mark_refused({"command": cmd, "revision": args.revision,
+                           "returncode": rc, "wall_s": wall,
                            "particles": particles, "steps": steps, "metrics": metrics,
                            "snapshots_ok": bool(ok and rc == 0)}, directory)
     print(f" {wall:.1f} s, rc {rc}", file=sys.stderr)
@@ -178,7 +184,8 @@ def rows_of(scene, scheme, n, threads, result):
             "diffusion": params["SPH:diffusion_alpha"],
             "arrangement": params["Scene:arrangement"], "resolution": n,
             "particles": result["particles"], "threads": threads,
-            "wall_s": f"{result['wall_s']:.3f}", "steps": result["steps"]}
+            "wall_s": f"{result['wall_s']:.3f}", "steps": result["steps"],
+            "revision": result.get("revision", "")}
     if "refused" in result:
         return [dict(base, metric="refused", value=result["refused"], error="",
                      target="")]
@@ -194,6 +201,14 @@ def rows_of(scene, scheme, n, threads, result):
     ok = 1 if result["snapshots_ok"] else 0
     rows.append(dict(base, metric="snapshots_ok", value=ok, error=1 - ok, target=0))
     return rows
+
+
+def source_revision():
+    """`git describe` of the source tree (with -dirty for uncommitted
+    changes), or "unknown" outside a git checkout."""
+    res = subprocess.run(["git", "-C", HERE, "describe", "--always", "--dirty"],
+                         capture_output=True, text=True)
+    return res.stdout.strip() if res.returncode == 0 else "unknown"
 
 
 def main():
@@ -218,6 +233,7 @@ def main():
             p.error(f"unknown scheme '{name}' (known: {', '.join(plan.SCHEMES)})")
     args.out = os.path.abspath(args.out)
     args.swiftsph = os.path.abspath(args.swiftsph)
+    args.revision = source_revision()
     chosen = set(runs_of(args.quick, scenes, schemes, key_only=True))
     rows = []
     for scene, scheme, n, extra in runs_of(args.quick, list(plan.SCENES), []):

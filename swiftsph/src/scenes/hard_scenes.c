@@ -7,7 +7,7 @@
  *   towards the box centre; n^3 particles (n = Scene:resolution).
  * gresho: Gresho & Chan (1990) vortex as in Liska & Wendroff (2003): rho 1,
  *   v_phi = 5r (r < 0.2), 2 - 5r (0.2 <= r < 0.4), 0 beyond, P0 = 5; a slab
- *   1 x 1 x SLAB_LAYERS/n of n x n x SLAB_LAYERS particles.
+ *   1 x 1 x layers/n of n x n x layers particles (slab_layers).
  * kelvin-helmholtz: McNally, Lyra & Passy (2012) smooth shear layers: rho 1
  *   / 2, v_x +-0.5, ramps of width L = 0.025, v_y = 0.01 sin(4 pi x), P 2.5.
  *   Equal-mass particles: light gas of spacing 1/n in 0.25 < |y-0.5|,
@@ -35,6 +35,7 @@
 
 #include "params/params.h"
 #include "scenes/placement.h"
+#include "space/space.h"
 
 #define PI 3.14159265358979323846
 
@@ -45,6 +46,23 @@ static int resolution(const struct params *p, int multiple, const char *scene,
     return sph_fail(e, "Scene:resolution: %d must be a multiple of %d for the "
                        "%s scene", n, multiple, scene);
   return n;
+}
+
+/* Particle layers of the coarsest lattice (spacing 1/n, h = eta / n) in
+ * the thickness of a slab scene: the top grid needs SPACE_MIN_PERIODIC_CELLS
+ * cells of SPACE_REBUILD_MARGIN x the kernel support across it (space.c),
+ * and h may grow by SLAB_H_GROWTH beyond that before the grid check fails.
+ * Wendland C2 at eta 1.2348 needs 7.9 layers and at 1.4 9.0, so both get
+ * SLAB_MIN_LAYERS (as before this was computed); Wendland C4 at 1.6, 13.
+ * Returns -1 with e set for an unknown kernel. */
+#define SLAB_H_GROWTH 1.1
+static int slab_layers(const struct params *p, struct sph_error *e) {
+  struct kernel k;
+  if (kernel_from_name(params_string(p, "SPH:kernel"), &k, e)) return -1;
+  double need = SPACE_MIN_PERIODIC_CELLS * SPACE_REBUILD_MARGIN * k.gamma *
+                scene_eta(p) * SLAB_H_GROWTH;
+  int layers = (int)ceil(need - 1e-9);
+  return layers > SLAB_MIN_LAYERS ? layers : SLAB_MIN_LAYERS;
 }
 
 static void box(struct scene_particles *out, double x, double y, double z) {
@@ -150,11 +168,12 @@ static void gresho_state(double r, double *v_phi, double *P) {
 
 int build_gresho(const struct params *p, struct scene_particles *out,
                  struct sph_error *e) {
-  int n = resolution(p, 1, "gresho", e);
+  int n = resolution(p, 1, "gresho", e), layers = slab_layers(p, e);
   struct arrangement a;
-  double thick = (double)SLAB_LAYERS / n, g = scene_gamma(p);
+  if (n < 0 || layers < 0) return -1;
+  double thick = (double)layers / n, g = scene_gamma(p);
   const double lo[3] = {0, 0, 0}, size[3] = {1, 1, thick};
-  const int counts[3] = {n, n, SLAB_LAYERS};
+  const int counts[3] = {n, n, layers};
   box(out, 1, 1, thick);
   if (scene_arrangement(p, 1, &a, e) ||
       region_append(out, lo, size, counts, 1.0 / ((double)n * n * n), &a, e))
@@ -175,12 +194,12 @@ int build_gresho(const struct params *p, struct scene_particles *out,
  * region, so that a glass of it is as thick as both), and the dense strip
  * between them; *rho2 is the latter's density. */
 static int shear_regions(const struct params *p, struct scene_particles *out,
-                         int n, double *rho2, struct sph_error *e) {
+                         int n, int layers, double *rho2, struct sph_error *e) {
   struct arrangement a;
-  double thick = (double)SLAB_LAYERS / n, m = 1.0 / ((double)n * n * n);
+  double thick = (double)layers / n, m = 1.0 / ((double)n * n * n);
   const double light[3] = {1, 0.5, thick}, lo_light[3] = {0, 0.75, 0};
   const double lo_core[3] = {0, 0.25, 0};
-  const int counts[3] = {n, n / 2, SLAB_LAYERS};
+  const int counts[3] = {n, n / 2, layers};
   if (scene_arrangement(p, 1, &a, e) ||
       region_append(out, lo_light, light, counts, m, &a, e))
     return -1;
@@ -218,10 +237,11 @@ static double kh_remap(double d, double rho2) {
 
 int build_kelvin_helmholtz(const struct params *p, struct scene_particles *out,
                            struct sph_error *e) {
-  int n = resolution(p, 4, "kelvin-helmholtz", e);
+  int n = resolution(p, 4, "kelvin-helmholtz", e), layers = slab_layers(p, e);
   double rho2, g = scene_gamma(p), eta = scene_eta(p);
-  if (n < 0 || shear_regions(p, out, n, &rho2, e)) return -1;
-  box(out, 1, 1, (double)SLAB_LAYERS / n);
+  if (n < 0 || layers < 0 || shear_regions(p, out, n, layers, &rho2, e))
+    return -1;
+  box(out, 1, 1, (double)layers / n);
   for (size_t i = 0; i < out->count; i++) {
     struct part *q = &out->parts[i];
     int upper = q->x[1] > 0.5;
@@ -250,14 +270,14 @@ static void cut_square(struct scene_particles *out, size_t from, double lo,
 
 int build_square(const struct params *p, struct scene_particles *out,
                  struct sph_error *e) {
-  int n = resolution(p, 4, "square", e);
+  int n = resolution(p, 4, "square", e), layers = slab_layers(p, e);
   struct arrangement a;
-  double thick = (double)SLAB_LAYERS / n, m = 1.0 / ((double)n * n * n);
+  if (n < 0 || layers < 0) return -1;
+  double thick = (double)layers / n, m = 1.0 / ((double)n * n * n);
   double g = scene_gamma(p), rho_in, v = params_double(p, "Scene:bulk_velocity");
   const double lo[3] = {0, 0, 0}, size[3] = {1, 1, thick};
   const double lo_in[3] = {0.25, 0.25, 0}, size_in[3] = {0.5, 0.5, thick};
-  const int counts[3] = {n, n, SLAB_LAYERS};
-  if (n < 0) return -1;
+  const int counts[3] = {n, n, layers};
   box(out, 1, 1, thick);
   if (scene_arrangement(p, 1, &a, e) ||
       region_append(out, lo, size, counts, m, &a, e))

@@ -7,11 +7,9 @@
 
 #include "scenes/scenes.h"
 
-/* Particle layers in z of the slab scenes' coarsest lattice: the top grid
- * needs 3 cells of 1.1 x the kernel support (space.c), i.e. 3 x 1.1 x
- * 1.936492 x 1.4 = 8.95 spacings for the default kernel (Wendland C2) and
- * eta; 10 leaves room for h to grow by 12% before the grid check fails. */
-#define SLAB_LAYERS 10
+/* The fewest particle layers in z of the slab scenes' coarsest lattice
+ * (slab_layers in hard_scenes.c adds layers for wider kernels). */
+#define SLAB_MIN_LAYERS 10
 
 /* Side of the noh box: the gas inside r < 0.5 at t = 0.6 started inside
  * r < 1.1, and the box faces (where the periodic inflow diverges) are 1.2

@@ -146,8 +146,13 @@ static const char *const gresho_defaults[] = {
     "TimeIntegration:dt_max", "1e-2", "Snapshots:basename", "gresho",
     "Snapshots:delta_time", "0.25", "Statistics:delta_time", "0.01",
     "InitialConditions:periodic", "1", NULL};
+/* eta 1.8 (178 neighbours): the particle noise of a sheared glass diffuses
+ * the shear layers (width 0.025 -> 0.043 by t = 1 at the global default
+ * 1.2348, 0.032 at 1.8), and a thicker layer grows more slowly; the sweep's
+ * Pareto front for this scene (docs/swiftsph/scenes.md). */
 static const char *const kelvin_helmholtz_defaults[] = {
-    "Scene:resolution", "64", "TimeIntegration:time_end", "2",
+    "Scene:resolution", "64", "SPH:resolution_eta", "1.8",
+    "TimeIntegration:time_end", "2",
     "TimeIntegration:dt_max", "1e-2", "Snapshots:basename", "kelvin_helmholtz",
     "Snapshots:delta_time", "0.1", "Statistics:delta_time", "0.01",
     "InitialConditions:periodic", "1", NULL};

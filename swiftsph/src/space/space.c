@@ -2,13 +2,13 @@
  *
  * A rebuild (1) wraps positions into the periodic box, or takes the
  * particles' extent as an open box, (2) chooses the top grid so a cell is at
- * least REBUILD_MARGIN times the largest kernel support, capped at
+ * least SPACE_REBUILD_MARGIN times the largest kernel support, capped at
  * Scheduler:max_top_level_cells per side, (3) orders the particles by top
  * cell with a counting sort, and (4) splits each cell into octants while it
  * holds more than Scheduler:cell_split_size particles and the octants stay
- * REBUILD_MARGIN times wider than its particles' supports.  The margin lets
- * smoothing lengths grow and particles drift for a while before the next
- * rebuild (space_needs_rebuild decides when). */
+ * SPACE_REBUILD_MARGIN times wider than its particles' supports.  The
+ * margin lets smoothing lengths grow and particles drift for a while before
+ * the next rebuild (space_needs_rebuild decides when). */
 #include "space/space.h"
 
 #include <float.h>
@@ -16,7 +16,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define REBUILD_MARGIN 1.1
 #define MAX_DEPTH 24
 #define CELL_BLOCK 512
 
@@ -115,17 +114,18 @@ static float max_h(const struct part *p, size_t n) {
 }
 
 static int choose_top_grid(struct space *s, struct sph_error *e) {
-  double support = REBUILD_MARGIN * s->kernel_gamma * max_h(s->parts, s->nr_parts);
+  double support = SPACE_REBUILD_MARGIN * s->kernel_gamma * max_h(s->parts, s->nr_parts);
   for (int d = 0; d < 3; d++) {
     double n = support > 0 ? floor(s->dim[d] / support) : s->max_top_cells;
     n = fmin(n, s->max_top_cells);
     s->cdim[d] = n < 1 ? 1 : (int)n;
-    if (s->periodic && s->cdim[d] < 3)
+    if (s->periodic && s->cdim[d] < SPACE_MIN_PERIODIC_CELLS)
       return sph_fail(e,
                       "largest kernel support %g is too large for the "
-                      "periodic box: axis %d of length %g needs at least 3 "
+                      "periodic box: axis %d of length %g needs at least %d "
                       "cells of %g (reduce SPH:h_max or use more particles)",
-                      support / REBUILD_MARGIN, d, s->dim[d], support);
+                      support / SPACE_REBUILD_MARGIN, d, s->dim[d],
+                      SPACE_MIN_PERIODIC_CELLS, support);
   }
   return 0;
 }
@@ -178,7 +178,7 @@ static int cell_split(struct space *s, struct cell *c) {
   c->h_max = max_h(c->parts, c->count);
   double child_w_min = 0.5 * fmin(c->width[0], fmin(c->width[1], c->width[2]));
   int can_split = c->count > s->split_size && c->depth < MAX_DEPTH &&
-                  child_w_min >= REBUILD_MARGIN * s->kernel_gamma * c->h_max;
+                  child_w_min >= SPACE_REBUILD_MARGIN * s->kernel_gamma * c->h_max;
   if (!can_split) return 0;
 
   int *key = malloc(c->count * sizeof *key);

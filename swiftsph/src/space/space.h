@@ -32,6 +32,11 @@ struct space {
   int max_depth;
 };
 
+/* The width of a cell over the largest kernel support it must hold (see
+ * space.c), and the fewest cells a periodic axis may have. */
+#define SPACE_REBUILD_MARGIN 1.1
+#define SPACE_MIN_PERIODIC_CELLS 3
+
 /* Sorts the particles into cells (reordering parts and xparts), wrapping
  * positions into a periodic box first.  Fails (with a message naming the
  * smoothing length) when a periodic box is too small for 3 cells of the
