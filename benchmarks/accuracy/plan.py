@@ -64,8 +64,8 @@ PAIRING = {name for name, params in SCHEMES.items()
            if params["SPH:kernel"] == "cubic_spline"
            and params["SPH:resolution_eta"] >= 1.4}
 ALL = list(SCHEMES)
-# More neighbours for the shear flows alone (the kelvin-helmholtz scene's
-# defaults); not in ALL: the shock scenes' targets rule it out already at
+# More neighbours for the shear flows alone (the gresho and
+# kelvin-helmholtz scenes' defaults); not in ALL: the shock scenes' targets rule it out already at
 # 1.4 (Sedov's peak density).
 SCHEMES.update([scheme("wendland-c2-1.8", SPH__kernel="wendland_c2",
                        SPH__resolution_eta=1.8)])
@@ -108,7 +108,8 @@ SCENES = {
         "energy_bound": 5e-3},
     "gresho": {
         "resolutions": [24, 32, 48], "convergence": [64], "quick": [16],
-        "schemes": FEW,
+        "schemes": FEW + ["wendland-c2-1.6", "wendland-c2-1.8"],
+        "shipped": "wendland-c2-1.8",
         "metrics": [("L1_vphi", "abs", None)],
         "energy_bound": 2e-3},
     "kelvin-helmholtz": {

@@ -141,15 +141,20 @@ static const char *const noh_defaults[] = {
     "TimeIntegration:dt_max", "1e-2", "Snapshots:basename", "noh",
     "Snapshots:delta_time", "0.1", "Statistics:delta_time", "0.01",
     "InitialConditions:periodic", "1", NULL};
+/* The shear flows, gresho and kelvin-helmholtz, default to eta 1.8 (178
+ * neighbours with Wendland C2; the global default 1.2348 is set by the
+ * shocks): a sheared glass rearranges all the time, and its particle noise
+ * acts as a viscosity that more neighbours lower - at 1.2348 the
+ * Kelvin-Helmholtz layers thicken from 0.025 to 0.043 by t = 1 (n = 64),
+ * at 1.8 to 0.032, and a thicker layer grows more slowly.  At 1.8 both
+ * scenes reach a given error soonest (the sweep's Pareto fronts,
+ * docs/results/accuracy.md). */
 static const char *const gresho_defaults[] = {
-    "Scene:resolution", "64", "TimeIntegration:time_end", "1",
+    "Scene:resolution", "64", "SPH:resolution_eta", "1.8",
+    "TimeIntegration:time_end", "1",
     "TimeIntegration:dt_max", "1e-2", "Snapshots:basename", "gresho",
     "Snapshots:delta_time", "0.25", "Statistics:delta_time", "0.01",
     "InitialConditions:periodic", "1", NULL};
-/* eta 1.8 (178 neighbours): the particle noise of a sheared glass diffuses
- * the shear layers (width 0.025 -> 0.043 by t = 1 at the global default
- * 1.2348, 0.032 at 1.8), and a thicker layer grows more slowly; the sweep's
- * Pareto front for this scene (docs/swiftsph/scenes.md). */
 static const char *const kelvin_helmholtz_defaults[] = {
     "Scene:resolution", "64", "SPH:resolution_eta", "1.8",
     "TimeIntegration:time_end", "2",
