@@ -19,7 +19,10 @@ growth_rate_rel_error = growth_rate / growth_rate_linear_theory - 1, and
 growth_rate_linear_seed is the same fit of linear theory's M(t) for the
 scene's seed (not an eigenmode): what a converged code would give on that
 window (3.05, +8%).  Without 3 snapshots in the window only the theory is
-printed.  The PNG has M(t) with linear theory and the fit, and a density
+printed.  layer_width_t0.5 and layer_width_t1 are the shear layers' ramp
+width (layer_width) at the window's ends, and growth_rate_linear_at_width
+linear theory's rate for their mean width: the particle noise of a sheared
+glass diffuses the layers, and a wider layer grows more slowly.  The PNG has M(t) with linear theory and the fit, and a density
 map.
 
 Usage: kelvin_helmholtz.py SNAPSHOT [--stats statistics.txt] [--out kelvin_helmholtz.png]
@@ -55,6 +58,37 @@ def mode_amplitude(snap):
     return 2 * np.sqrt(s * s + c * c)
 
 
+def layer_width(snap):
+    """McNally et al.'s ramp width L that best fits the snapshot's v_x(y),
+    averaged over x in bins of 0.005 with both layers folded onto y < 0.5
+    (least squares over 0.1 < y < 0.4, the centre fitted too, by a grid
+    search refined twice).  0.025 at t = 0; the shear layers' diffusion
+    widens it, and linear theory's rate falls with it
+    (kh_linear.mcnally_rate(width=...))."""
+    y = snap["x"][:, 1]
+    y = np.where(y < 0.5, y, 1 - y)
+    edges = np.linspace(0.1, 0.4, 61)
+    which = np.digitize(y, edges) - 1
+    inside = (which >= 0) & (which < len(edges) - 1)
+    counts = np.bincount(which[inside], minlength=len(edges) - 1)
+    sums = np.bincount(which[inside], snap["v"][inside, 0], minlength=len(edges) - 1)
+    keep = counts > 0
+    centres = 0.5 * (edges[1:] + edges[:-1])[keep]
+    mean_vx = sums[keep] / counts[keep]
+    best, widths, shifts = None, np.linspace(0.005, 0.1, 40), np.linspace(-0.02, 0.02, 41)
+    for _ in range(3):
+        for w in widths:
+            for c in shifts:
+                model = kh_linear.ramp(0.5, -0.5, w, 0.25 + c)(centres)
+                misfit = np.sum((model - mean_vx) ** 2)
+                if best is None or misfit < best[0]:
+                    best = (misfit, w, c)
+        dw, dc = widths[1] - widths[0], shifts[1] - shifts[0]
+        widths = np.linspace(best[1] - dw, best[1] + dw, 21)
+        shifts = np.linspace(best[2] - dc, best[2] + dc, 21)
+    return best[1]
+
+
 def siblings(path):
     base = re.sub(r"_\d{4}\.hdf5$", "", path)
     found = sorted(glob.glob(base + "_[0-9][0-9][0-9][0-9].hdf5"))
@@ -83,6 +117,13 @@ def main():
     sigma = kh_linear.mcnally_rate(gamma=gamma)
     metrics = {"time": snap["time"], "mode_amplitude": mode_amplitude(snap),
                "mode_amplitude_t0": amps[0], "growth_rate_linear_theory": sigma}
+    widths = {t: layer_width(s) for t, s in zip(times, series)
+              if abs(t - FIT_WINDOW[0]) < 1e-6 or abs(t - FIT_WINDOW[1]) < 1e-6}
+    for t, w in sorted(widths.items()):
+        metrics[f"layer_width_t{t:g}"] = w
+    if len(widths) == 2:
+        metrics["growth_rate_linear_at_width"] = kh_linear.mcnally_rate(
+            width=np.mean(list(widths.values())), gamma=gamma)
     fit = fit_growth(times, amps)
     if fit:
         theory = kh_linear.seed_response(np.asarray(times), gamma)[0]

@@ -94,6 +94,16 @@ sph_scene_check(high_mach_sod
   "'${SCENES_ANALYSIS_DIR}/check_snapshot.py' high_mach_sod_0002.hdf5"
   "\"$python\" '${SCENES_ANALYSIS_DIR}/high_mach_sod.py' high_mach_sod_0002.hdf5")
 
+# Slab thickness: gresho at n = 16 with its default eta 1.8 (Wendland C2)
+# needs 3 x 1.1 x 1.936 x 1.8 x 1.1 = 12.7 spacings across the slab for the
+# top grid's 3 cells (hard_scenes.c's slab_layers), so it gets 13 layers,
+# 16 x 16 x 13 = 3328 particles; with the 10 layers of the other kernels
+# the grid check refuses the run.  A few steps (~2 s), then the smoke check.
+sph_scene_run(slab_layers gresho
+  "-P Scene:resolution:16 -P TimeIntegration:time_end:0.01 -P Snapshots:delta_time:0.01")
+sph_scene_check(slab_layers "'${SCENES_ANALYSIS_DIR}/check_snapshot.py' gresho_0001.hdf5"
+  "grep -q '^\\[swiftsph\\] 3328 particles' run.log")
+
 # Pairing: a uniform box at rest settling from a glass perturbed by +-0.2
 # spacings, 16^3 particles to t = 3 (three sound crossings), with the
 # default kernel and eta.  A kernel that pairs at that neighbour number
