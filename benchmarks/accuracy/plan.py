@@ -64,11 +64,17 @@ PAIRING = {name for name, params in SCHEMES.items()
            if params["SPH:kernel"] == "cubic_spline"
            and params["SPH:resolution_eta"] >= 1.4}
 ALL = list(SCHEMES)
-# More neighbours for the shear flows alone (the gresho and
-# kelvin-helmholtz scenes' defaults); not in ALL: the shock scenes' targets rule it out already at
-# 1.4 (Sedov's peak density).
+# Not in ALL: more neighbours for the shear flows alone (the gresho and
+# kelvin-helmholtz scenes' defaults; the shock scenes' targets rule them
+# out already at 1.4, Sedov's peak density), and pressure-energy SPH for
+# the square (its default).  The latter is the one scheme that sets
+# SPH:formulation, which the others' runs predate: they use its global
+# default, density_energy (the square sets it for them: SCENES).
 SCHEMES.update([scheme("wendland-c2-1.8", SPH__kernel="wendland_c2",
-                       SPH__resolution_eta=1.8)])
+                       SPH__resolution_eta=1.8),
+                scheme("wendland-c2-1.2348-pressure-energy",
+                       SPH__kernel="wendland_c2",
+                       SPH__formulation="pressure_energy")])
 FEW = ["wendland-c2-1.4", "cubic-1.2348", "swift-minimal",
        "wendland-c2-1.4-lattice", "wendland-c2-1.4-no-reconstruction",
        "wendland-c2-1.2348"]
@@ -82,7 +88,8 @@ CONVERGE = ["wendland-c2-1.2348", "wendland-c2-1.4", "cubic-1.2348"]
 # still, SHIPPED only: where the issue fixes no resolution, how far the
 # global defaults are from the target at the highest the machine affords),
 # quick (--quick), schemes, metrics, the energy bound (|relative change of
-# the total energy| at the end), extra -P parameters, and shipped: the
+# the total energy| at the end), extra -P parameters (for the keys a scheme
+# leaves unset), and shipped: the
 # scheme equal to the scene's own defaults where they change SHIPPED's
 # (scenes.c), on which the scene's targets are judged.
 SCENES = {
@@ -121,8 +128,15 @@ SCENES = {
         "energy_bound": 2e-3},
     "square": {
         "resolutions": [16, 24, 32], "quick": [16],
-        "schemes": FEW,
-        "metrics": [("dense_area_change", "abs", None)],
+        "schemes": FEW + ["wendland-c2-1.2348-pressure-energy"],
+        "shipped": "wendland-c2-1.2348-pressure-energy",
+        # Corners preserved: rounding all four with radius r changes
+        # (4 - pi) r^2 of the area, 0.05 of the square's at r = 0.12, a
+        # quarter of its side (the inscribed circle: 0.215).
+        "metrics": [("dense_area_change", "abs", 0.05)],
+        # The scene defaults to pressure-energy; the other schemes are
+        # density-energy SPH.
+        "params": {"SPH:formulation": "density_energy"},
         "energy_bound": 2e-3},
     "high-mach-sod": {
         "resolutions": [16, 24, 32], "quick": [12],

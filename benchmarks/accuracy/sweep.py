@@ -72,7 +72,8 @@ def runs_of(quick, scenes, schemes, key_only=False):
 def command(swiftsph, scene, scheme, n, threads, extra):
     params = dict(plan.SCHEMES[scheme])
     params["Scene:resolution"] = n
-    params.update(extra)
+    for key, value in extra.items():
+        params.setdefault(key, value)  # the scheme's own value wins
     cmd = [swiftsph, "--scene", scene, "-t", str(threads)]
     for key, value in params.items():
         cmd += ["-P", f"{key}:{value}"]

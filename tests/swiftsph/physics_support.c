@@ -76,44 +76,15 @@ static struct params *table_defaults(void) {
   return p;
 }
 
-static float sph(const struct params *p, const char *key) {
-  char name[64];
-  snprintf(name, sizeof name, "SPH:%s", key);
-  return (float)params_double(p, name);
-}
-
 void phys_hydro_defaults(struct hydro_props *hp, const char *kernel) {
-  struct sph_error err;
+  struct sph_error err = {{0}};
   struct params *p = table_defaults();
+  struct unit_system units;
   memset(hp, 0, sizeof *hp);
+  app_read_units(p, &units);
+  if (app_hydro_props(p, &units, hp, &err)) die("parameters", err.msg);
   if (kernel_from_name(kernel, &hp->kernel, &err)) die("kernel", err.msg);
-  hp->formulation =
-      strcmp(params_string(p, "SPH:formulation"), "pressure_energy") == 0
-          ? FORMULATION_PRESSURE_ENERGY
-          : FORMULATION_DENSITY_ENERGY;
-  hp->eta = sph(p, "resolution_eta");
   hp->density_bias = (float)kernel_density_bias(&hp->kernel, hp->eta);
-  hp->h_tolerance = sph(p, "h_tolerance");
-  hp->max_ghost_iterations = (int)params_int(p, "SPH:max_ghost_iterations");
-  hp->h_max = sph(p, "h_max");
-  hp->h_min = sph(p, "h_min");
-  hp->gamma = sph(p, "adiabatic_index");
-  hp->u_min = 0; /* SPH:minimal_temperature 0 */
-  hp->cfl = sph(p, "CFL_condition");
-  hp->viscosity_switch =
-      strcmp(params_string(p, "SPH:viscosity_switch"), "constant") == 0
-          ? VISCOSITY_CONSTANT
-          : VISCOSITY_MORRIS_MONAGHAN;
-  hp->alpha_visc = sph(p, "viscosity_alpha");
-  hp->alpha_visc_min = sph(p, "viscosity_alpha_min");
-  hp->alpha_visc_max = sph(p, "viscosity_alpha_max");
-  hp->viscosity_length = sph(p, "viscosity_length");
-  hp->beta_visc = sph(p, "viscosity_beta");
-  hp->viscosity_reconstruction = params_bool(p, "SPH:viscosity_reconstruction");
-  hp->alpha_diffusion = sph(p, "diffusion_alpha");
-  hp->limiter = params_bool(p, "TimeIntegration:limiter");
-  hp->limiter_max_bin_difference =
-      (int)params_int(p, "TimeIntegration:max_bin_difference");
   params_destroy(p);
 }
 

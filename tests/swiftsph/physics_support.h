@@ -50,8 +50,9 @@ void phys_worst_add(struct phys_worst *w, double got, double want,
 void phys_worst_check(const struct phys_worst *w, double bound);
 
 /* The scheme's constants at the program's defaults (the parameter table
- * of app/parameter_table.c, read through the params module), with kernel
- * `kernel` and no energy floor.  Aborts the test on an unknown kernel. */
+ * of app/parameter_table.c, read as the program reads it: app_hydro_props),
+ * with kernel `kernel` and no energy floor.  Aborts the test on an unknown
+ * kernel. */
 void phys_hydro_defaults(struct hydro_props *hp, const char *kernel);
 
 /* How a hand-built engine lays out its periodic cubic box. */

@@ -1,9 +1,9 @@
 /* app.h - the swiftsph program: command line, parameters, set-up, run.
  *
  * main.c parses the command line; run.c turns validated parameters into an
- * engine (physics constants, units, particles from a scene or an IC file)
- * and drives the step loop; snapshot_fields.c says which particle fields a
- * snapshot holds. */
+ * engine (particles from a scene or an IC file, cells, outputs) and drives
+ * the step loop, with the physics constants and units of physics_params.c;
+ * snapshot_fields.c says which particle fields a snapshot holds. */
 #ifndef SWIFTSPH_APP_H
 #define SWIFTSPH_APP_H
 
@@ -32,6 +32,16 @@ struct app_run {
 
 /* The table of every parameter (parameter_table.c). */
 const struct param_spec *app_parameter_table(int *count);
+
+/* Fills *u from the validated InternalUnitSystem:* parameters. */
+void app_read_units(const struct params *p, struct unit_system *u);
+
+/* Fills *hp from the validated SPH:* parameters and the time-step
+ * limiter's, in the units u (for the temperature floor).  Returns 0, or
+ * -1 with e set when two of them contradict each other (SPH:h_min not
+ * below SPH:h_max, SPH:viscosity_alpha_min above _max). */
+int app_hydro_props(const struct params *p, const struct unit_system *u,
+                    struct hydro_props *hp, struct sph_error *e);
 
 /* Reads the layers of parameters (scene defaults, file, -P) and validates
  * them. */

@@ -161,8 +161,12 @@ static const char *const kelvin_helmholtz_defaults[] = {
     "TimeIntegration:dt_max", "1e-2", "Snapshots:basename", "kelvin_helmholtz",
     "Snapshots:delta_time", "0.1", "Statistics:delta_time", "0.01",
     "InitialConditions:periodic", "1", NULL};
+/* The square is the contact discontinuity that density-energy SPH's
+ * surface tension rounds off (dense_area_change 0.17 at n = 24, t = 4);
+ * pressure-energy SPH keeps its corners (docs/swiftsph/scenes.md). */
 static const char *const square_defaults[] = {
-    "Scene:resolution", "64", "TimeIntegration:time_end", "4",
+    "Scene:resolution", "64", "SPH:formulation", "pressure_energy",
+    "TimeIntegration:time_end", "4",
     "TimeIntegration:dt_max", "1e-2", "Snapshots:basename", "square",
     "Snapshots:delta_time", "0.5", "Statistics:delta_time", "0.01",
     "InitialConditions:periodic", "1", NULL};
