@@ -91,7 +91,8 @@ CONVERGE = ["wendland-c2-1.2348", "wendland-c2-1.4", "cubic-1.2348"]
 # the total energy| at the end), extra -P parameters (for the keys a scheme
 # leaves unset), and shipped: the
 # scheme equal to the scene's own defaults where they change SHIPPED's
-# (scenes.c), on which the scene's targets are judged.
+# (scenes.c), on which the scene's targets are judged, and
+# front_min_resolution: the runs below it are left off the Pareto front.
 SCENES = {
     "sod": {
         "resolutions": [16, 24, 32], "convergence": [48], "quick": [24],
@@ -124,6 +125,10 @@ SCENES = {
         "quick": [16], "schemes": FEW + ["wendland-c2-1.6", "wendland-c2-1.8"],
         "shipped": "wendland-c2-1.8",
         "params": {"TimeIntegration:time_end": 1.5},
+        # Below n = 32 a particle spacing is over twice the ramps' width
+        # (0.025) and the layer a few particles thick: M is mostly noise,
+        # whose "growth rate" scatters from -166% to -21% of theory.
+        "front_min_resolution": 32,
         "metrics": [("growth_rate_rel_error", "abs", 0.20)],
         "energy_bound": 2e-3},
     "square": {

@@ -72,8 +72,10 @@ def pareto(points):
 
 def front_of(runs, keys, metric):
     """The Pareto front of wall time against metric's error over the runs
-    `keys`, leaving out the schemes that pair."""
-    stable = [k for k in keys if k[1] not in plan.PAIRING]
+    `keys`, leaving out the schemes that pair and the resolutions below the
+    scene's front_min_resolution (plan.py)."""
+    least = plan.SCENES[keys[0][0]].get("front_min_resolution", 0) if keys else 0
+    stable = [k for k in keys if k[1] not in plan.PAIRING and k[2] >= least]
     pts = [(runs[k]["wall_s"], runs[k]["error"].get(metric, math.nan)) for k in stable]
     return [stable[i] for i in pareto(pts) if math.isfinite(pts[i][1])]
 
@@ -143,8 +145,11 @@ def scene_section(scene, runs, png_dir, md_dir):
         lines += [f"![{scene}]({os.path.relpath(png, md_dir)})", ""]
     except ImportError:
         pass
+    least = spec.get("front_min_resolution")
     lines += [f"Pareto front of `{primary}` (least error for a time budget; schemes "
-              "marked † pair and are left out):", "",
+              "marked † pair and are left out" +
+              (f", and so are the runs below n = {least} (plan.py)" if least else "") +
+              "):", "",
               "| wall [s] | scheme | n | " + primary + " |", "|---|---|---|---|"]
     for k in front:
         lines.append(f"| {fmt(runs[k]['wall_s'])} | {k[1]} | {k[2]} | "
@@ -253,14 +258,15 @@ def main():
     os.makedirs(png_dir, exist_ok=True)
     threads = sorted({r["threads"] for r in runs.values()})
     lines = ["# swiftsph: speed against error", "",
-             f"Made by `{args.command}`" + (f" on {args.machine}" if args.machine else "") +
+             f"Made by `{args.command}`, with the runs of earlier sweeps it reused "
+             "(source revisions below)" + (f", on {args.machine}" if args.machine else "") +
              f"; threads per run: {', '.join(map(str, threads))}.  Wall times are of "
              "whole runs measured one after another, not side by side: read them as "
              "costs to within the machine's noise (tens of percent).  Schemes: "
              "benchmarks/accuracy/plan.py.", ""]
     revisions = collections.Counter(r["revision"] or "unrecorded" for r in runs.values())
     lines += ["Source revisions of the runs (a sweep reuses earlier runs with the "
-              "same arguments): " +
+              "same swiftsph arguments): " +
               ", ".join(f"{rev} ({count} runs)" for rev, count in sorted(revisions.items())) +
               ".", ""]
     body, all_orders = [], {}

@@ -52,8 +52,9 @@ static int resolution(const struct params *p, int multiple, const char *scene,
  * the thickness of a slab scene: the top grid needs SPACE_MIN_PERIODIC_CELLS
  * cells of SPACE_REBUILD_MARGIN x the kernel support across it (space.c),
  * and h may grow by SLAB_H_GROWTH beyond that before the grid check fails.
- * Wendland C2 at eta 1.2348 needs 7.9 layers and at 1.4 9.0, so both get
- * SLAB_MIN_LAYERS (as before this was computed); Wendland C4 at 1.6, 13.
+ * Wendland C2 needs 8.7 layers at eta 1.2348 and 9.8 at 1.4, so both get
+ * SLAB_MIN_LAYERS (the count before it was computed), and 12.7 at 1.8
+ * (13 layers); Wendland C4 at 1.6, 12.8 (13).
  * Returns -1 with e set for an unknown kernel. */
 #define SLAB_H_GROWTH 1.1
 static int slab_layers(const struct params *p, struct sph_error *e) {
