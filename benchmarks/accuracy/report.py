@@ -140,9 +140,13 @@ def scene_section(scene, runs, png_dir, md_dir):
     primary = metrics[0]
     png = os.path.join(png_dir, f"accuracy-{scene}.png")
     front = front_of(runs, keys, primary)
+    # A log-log plot needs a positive error (a --quick Kelvin-Helmholtz run
+    # ends before the growth-rate window and has none).
+    plottable = any(runs[k]["error"].get(primary, math.nan) > 0 for k in keys)
     try:
-        plot_pareto(scene, runs, primary, front, png)
-        lines += [f"![{scene}]({os.path.relpath(png, md_dir)})", ""]
+        if plottable:
+            plot_pareto(scene, runs, primary, front, png)
+            lines += [f"![{scene}]({os.path.relpath(png, md_dir)})", ""]
     except ImportError:
         pass
     least = spec.get("front_min_resolution")
@@ -207,7 +211,7 @@ def targets_section(runs, orders):
                 lines.append(f"| {label(scene)} | {n} | {name} | not run | | ≤ {fmt(target)} | – |")
                 continue
             err = r["error"].get(name, math.nan)
-            holds = "yes" if err <= target else "NO"
+            holds = "yes" if err <= target else ("NO" if math.isfinite(err) else "–")
             lines.append(f"| {label(scene)} | {n} | {name} | {fmt(r['value'].get(name, math.nan))} | "
                          f"{fmt(err)} | ≤ {fmt(target)} | {holds} |")
     for scene, metric, minimum in (("sod", "L1_rho", 0.7), ("gresho", "L1_vphi", 0.5)):
