@@ -70,11 +70,10 @@ def pareto(points):
     return front
 
 
-def front_of(runs, keys, metric):
+def front_of(runs, keys, metric, least):
     """The Pareto front of wall time against metric's error over the runs
-    `keys`, leaving out the schemes that pair and the resolutions below the
-    scene's front_min_resolution (plan.py)."""
-    least = plan.SCENES[keys[0][0]].get("front_min_resolution", 0) if keys else 0
+    `keys`, leaving out the schemes that pair and the resolutions below
+    `least`."""
     stable = [k for k in keys if k[1] not in plan.PAIRING and k[2] >= least]
     pts = [(runs[k]["wall_s"], runs[k]["error"].get(metric, math.nan)) for k in stable]
     return [stable[i] for i in pareto(pts) if math.isfinite(pts[i][1])]
@@ -139,7 +138,8 @@ def scene_section(scene, runs, png_dir, md_dir):
     lines = [f"## {scene}", ""]
     primary = metrics[0]
     png = os.path.join(png_dir, f"accuracy-{scene}.png")
-    front = front_of(runs, keys, primary)
+    least = spec.get("front_min_resolution", 0)
+    front = front_of(runs, keys, primary, least)
     # A log-log plot needs a positive error (a --quick Kelvin-Helmholtz run
     # ends before the growth-rate window and has none).
     plottable = any(runs[k]["error"].get(primary, math.nan) > 0 for k in keys)
@@ -149,7 +149,6 @@ def scene_section(scene, runs, png_dir, md_dir):
             lines += [f"![{scene}]({os.path.relpath(png, md_dir)})", ""]
     except ImportError:
         pass
-    least = spec.get("front_min_resolution")
     lines += [f"Pareto front of `{primary}` (least error for a time budget; schemes "
               "marked † pair and are left out" +
               (f", and so are the runs below n = {least} (plan.py)" if least else "") +

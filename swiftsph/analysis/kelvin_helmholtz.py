@@ -21,9 +21,9 @@ scene's seed (not an eigenmode): what a converged code would give on that
 window (3.05, +8%).  Without 3 snapshots in the window only the theory is
 printed.  layer_width_t0.5 and layer_width_t1 are the shear layers' ramp
 width (layer_width) at the window's ends, and growth_rate_linear_at_width
-linear theory's rate for their mean width: the particle noise of a sheared
-glass diffuses the layers, and a wider layer grows more slowly.  The PNG has M(t) with linear theory and the fit, and a density
-map.
+linear theory's rate for their mean width: the particle noise of a
+sheared glass diffuses the layers, and a wider layer grows more slowly.
+The PNG has M(t) with linear theory and the fit, and a density map.
 
 Usage: kelvin_helmholtz.py SNAPSHOT [--stats statistics.txt] [--out kelvin_helmholtz.png]
 """
@@ -66,15 +66,11 @@ def layer_width(snap):
     widens it, and linear theory's rate falls with it
     (kh_linear.mcnally_rate(width=...))."""
     y = snap["x"][:, 1]
-    y = np.where(y < 0.5, y, 1 - y)
     edges = np.linspace(0.1, 0.4, 61)
-    which = np.digitize(y, edges) - 1
-    inside = (which >= 0) & (which < len(edges) - 1)
-    counts = np.bincount(which[inside], minlength=len(edges) - 1)
-    sums = np.bincount(which[inside], snap["v"][inside, 0], minlength=len(edges) - 1)
-    keep = counts > 0
+    profile = common.binned(np.where(y < 0.5, y, 1 - y), snap["v"][:, 0], edges)
+    keep = np.isfinite(profile)
     centres = 0.5 * (edges[1:] + edges[:-1])[keep]
-    mean_vx = sums[keep] / counts[keep]
+    mean_vx = profile[keep]
     best, widths, shifts = None, np.linspace(0.005, 0.1, 40), np.linspace(-0.02, 0.02, 41)
     for _ in range(3):
         for w in widths:
