@@ -58,8 +58,10 @@ static const struct param_spec table[] = {
      * vortex's error is lower at a given resolution (about the same for a
      * given time) and Kelvin-Helmholtz grows faster at n = 64.  The cubic
      * spline pairs at 1.4 (swiftsph/analysis/pairing.py), Wendland kernels
-     * do not (Dehnen & Aly 2012).  docs/swiftsph/hydro.md and
-     * docs/results/accuracy.md give the figures. */
+     * do not (Dehnen & Aly 2012).  The shear-flow scenes set 1.8 and the
+     * square pressure-energy SPH as their own defaults (scenes.c).
+     * docs/swiftsph/hydro.md and docs/results/accuracy.md give the
+     * figures. */
     {"SPH:kernel", PARAM_STRING, "wendland_c2", ANY,
      "cubic_spline|quartic_spline|quintic_spline|wendland_c2|wendland_c4|"
      "wendland_c6",

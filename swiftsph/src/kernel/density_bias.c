@@ -9,8 +9,8 @@
  * 0.0454, 0.0450); test_glass re-measures three entries and fails when
  * they drift.  The B-splines barely over-count above eta 1.2 (|rho - 1| <
  * 2e-3); the Wendland functions do, by 1.6% for C2 at 1.2348 and 0.76% at
- * 1.4 (the bias and
- * the form of the correction: Dehnen & Aly 2012, sec. 2.5). */
+ * 1.4 (the bias and the form of the correction: Dehnen & Aly 2012,
+ * sec. 2.5). */
 #include "kernel/kernel.h"
 
 static const double etas[] = {1.0, 1.1, 1.2, 1.2348, 1.4, 1.6, 1.8, 2.0, 2.4, 3.0};
