@@ -54,14 +54,12 @@ static int resolution(const struct params *p, int multiple, const char *scene,
  * and h may grow by SLAB_H_GROWTH beyond that before the grid check fails.
  * Wendland C2 needs 8.7 layers at eta 1.2348 and 9.8 at 1.4, so both get
  * SLAB_MIN_LAYERS (the count before it was computed), and 12.7 at 1.8
- * (13 layers); Wendland C4 at 1.6, 12.8 (13).
- * Returns -1 with e set for an unknown kernel. */
+ * (13 layers); Wendland C4 at 1.6, 12.8 (13).  From the kernel and eta the
+ * slab's particles are arranged with. */
 #define SLAB_H_GROWTH 1.1
-static int slab_layers(const struct params *p, struct sph_error *e) {
-  struct kernel k;
-  if (kernel_from_name(params_string(p, "SPH:kernel"), &k, e)) return -1;
-  double need = SPACE_MIN_PERIODIC_CELLS * SPACE_REBUILD_MARGIN * k.gamma *
-                scene_eta(p) * SLAB_H_GROWTH;
+static int slab_layers(const struct arrangement *a) {
+  double need = SPACE_MIN_PERIODIC_CELLS * SPACE_REBUILD_MARGIN *
+                a->kernel.gamma * a->eta * SLAB_H_GROWTH;
   int layers = (int)ceil(need - 1e-9);
   return layers > SLAB_MIN_LAYERS ? layers : SLAB_MIN_LAYERS;
 }
@@ -169,15 +167,15 @@ static void gresho_state(double r, double *v_phi, double *P) {
 
 int build_gresho(const struct params *p, struct scene_particles *out,
                  struct sph_error *e) {
-  int n = resolution(p, 1, "gresho", e), layers = slab_layers(p, e);
+  int n = resolution(p, 1, "gresho", e);
   struct arrangement a;
-  if (n < 0 || layers < 0) return -1;
+  if (n < 0 || scene_arrangement(p, 1, &a, e)) return -1;
+  int layers = slab_layers(&a);
   double thick = (double)layers / n, g = scene_gamma(p);
   const double lo[3] = {0, 0, 0}, size[3] = {1, 1, thick};
   const int counts[3] = {n, n, layers};
   box(out, 1, 1, thick);
-  if (scene_arrangement(p, 1, &a, e) ||
-      region_append(out, lo, size, counts, 1.0 / ((double)n * n * n), &a, e))
+  if (region_append(out, lo, size, counts, 1.0 / ((double)n * n * n), &a, e))
     return -1;
   for (size_t i = 0; i < out->count; i++) {
     struct part *q = &out->parts[i];
@@ -193,20 +191,18 @@ int build_gresho(const struct params *p, struct scene_particles *out,
 /* Appends the light gas (density 1, spacing 1/n) in 0.75 <= y < 1.25,
  * i.e. the strips 0.75 <= y < 1 and 0 <= y < 0.25 once y is wrapped (one
  * region, so that a glass of it is as thick as both), and the dense strip
- * between them; *rho2 is the latter's density. */
-static int shear_regions(const struct params *p, struct scene_particles *out,
-                         int n, int layers, double *rho2, struct sph_error *e) {
-  struct arrangement a;
+ * between them, all arranged as a says; *rho2 is the latter's density. */
+static int shear_regions(struct scene_particles *out, int n, int layers,
+                         struct arrangement *a, double *rho2,
+                         struct sph_error *e) {
   double thick = (double)layers / n, m = 1.0 / ((double)n * n * n);
   const double light[3] = {1, 0.5, thick}, lo_light[3] = {0, 0.75, 0};
   const double lo_core[3] = {0, 0.25, 0};
   const int counts[3] = {n, n / 2, layers};
-  if (scene_arrangement(p, 1, &a, e) ||
-      region_append(out, lo_light, light, counts, m, &a, e))
-    return -1;
+  if (region_append(out, lo_light, light, counts, m, a, e)) return -1;
   for (size_t i = 0; i < out->count; i++)
     if (out->parts[i].x[1] >= 1) out->parts[i].x[1] -= 1;
-  return dense_region(out, lo_core, light, 2, m, 0, &a, rho2, e);
+  return dense_region(out, lo_core, light, 2, m, 0, a, rho2, e);
 }
 
 #define KH_RAMP 0.025 /* McNally et al.'s L */
@@ -238,10 +234,12 @@ static double kh_remap(double d, double rho2) {
 
 int build_kelvin_helmholtz(const struct params *p, struct scene_particles *out,
                            struct sph_error *e) {
-  int n = resolution(p, 4, "kelvin-helmholtz", e), layers = slab_layers(p, e);
+  int n = resolution(p, 4, "kelvin-helmholtz", e);
+  struct arrangement a;
+  if (n < 0 || scene_arrangement(p, 1, &a, e)) return -1;
+  int layers = slab_layers(&a);
   double rho2, g = scene_gamma(p), eta = scene_eta(p);
-  if (n < 0 || layers < 0 || shear_regions(p, out, n, layers, &rho2, e))
-    return -1;
+  if (shear_regions(out, n, layers, &a, &rho2, e)) return -1;
   box(out, 1, 1, (double)layers / n);
   for (size_t i = 0; i < out->count; i++) {
     struct part *q = &out->parts[i];
@@ -271,18 +269,17 @@ static void cut_square(struct scene_particles *out, size_t from, double lo,
 
 int build_square(const struct params *p, struct scene_particles *out,
                  struct sph_error *e) {
-  int n = resolution(p, 4, "square", e), layers = slab_layers(p, e);
+  int n = resolution(p, 4, "square", e);
   struct arrangement a;
-  if (n < 0 || layers < 0) return -1;
+  if (n < 0 || scene_arrangement(p, 1, &a, e)) return -1;
+  int layers = slab_layers(&a);
   double thick = (double)layers / n, m = 1.0 / ((double)n * n * n);
   double g = scene_gamma(p), rho_in, v = params_double(p, "Scene:bulk_velocity");
   const double lo[3] = {0, 0, 0}, size[3] = {1, 1, thick};
   const double lo_in[3] = {0.25, 0.25, 0}, size_in[3] = {0.5, 0.5, thick};
   const int counts[3] = {n, n, layers};
   box(out, 1, 1, thick);
-  if (scene_arrangement(p, 1, &a, e) ||
-      region_append(out, lo, size, counts, m, &a, e))
-    return -1;
+  if (region_append(out, lo, size, counts, m, &a, e)) return -1;
   cut_square(out, 0, 0.25, 0.75);
   set_pressure(out, 0, 2.5, 1, g);
   size_t outside = out->count;
