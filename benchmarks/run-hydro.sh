@@ -94,7 +94,7 @@ csv_row() { printf '%s,%s,%s,%s,%s,%s\n' "$config" "$resolution" "$1" "$2" "$3" 
 # The rows computed from one run's timesteps.txt and log (see the header).
 step_metrics() {
   local dir="$1" threads="$2" particles wall
-  particles="$(sed -n 's/^\[swiftsph\] \([0-9]*\) particles.*/\1/p' "$dir/run.log")"
+  particles="$(sed -n 's/^\[swiftsph\] \([0-9]*\) gas particles.*/\1/p' "$dir/run.log")"
   wall="$(sed -n 's/^\[swiftsph\] [0-9]* steps, \([0-9.]*\) s wall-clock/\1/p' "$dir/run.log")"
   [[ -n "$particles" && -n "$wall" ]] || die "$dir/run.log lacks the particle count or the wall time"
   awk -v n="$particles" -v wall="$wall" -v t="$threads" '

@@ -5,17 +5,27 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET GLOBAL yaml-0.1)
 find_package(HDF5 REQUIRED COMPONENTS C)
+# FFTW 3 in double precision and its threads library, for the periodic
+# box's PM mesh (src/gravity/pm_mesh.c).  fftw3.pc does not list the threads
+# library, so it is found next to libfftw3.
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET GLOBAL fftw3)
+find_library(FFTW3_THREADS_LIBRARY fftw3_threads REQUIRED
+             HINTS ${FFTW3_LIBRARY_DIRS})
 # For the sanitizer builds of the tests, which compile swiftsph's sources
 # themselves (tests/swiftsph/sanitized.cmake).
 set(SWIFTSPH_DEP_INCLUDES ${HDF5_C_INCLUDE_DIRS} CACHE INTERNAL "")
 set(SWIFTSPH_DEP_LIBRARIES PkgConfig::YAML ${HDF5_C_LIBRARIES} CACHE INTERNAL "")
 set(SWIFTSPH_DEP_DEFINITIONS ${HDF5_C_DEFINITIONS} CACHE INTERNAL "")
+set(SWIFTSPH_DEP_INCLUDES ${SWIFTSPH_DEP_INCLUDES} ${FFTW3_INCLUDE_DIRS} CACHE INTERNAL "")
+set(SWIFTSPH_DEP_LIBRARIES ${SWIFTSPH_DEP_LIBRARIES} ${FFTW3_THREADS_LIBRARY}
+    PkgConfig::FFTW3 CACHE INTERNAL "")
 
 add_library(swiftsph_core STATIC src/error.c)
 target_include_directories(swiftsph_core PUBLIC src)
 target_link_libraries(swiftsph_core PUBLIC quicksched::quicksched PkgConfig::YAML
                       ${HDF5_C_LIBRARIES} Threads::Threads m)
 target_include_directories(swiftsph_core PUBLIC ${HDF5_C_INCLUDE_DIRS})
+target_link_libraries(swiftsph_core PUBLIC ${FFTW3_THREADS_LIBRARY} PkgConfig::FFTW3)
 target_compile_definitions(swiftsph_core PUBLIC ${HDF5_C_DEFINITIONS})
 # No errno from sqrtf & co.: lets the compiler inline them in the
 # interaction loops (swiftsph never reads errno after maths).
@@ -28,6 +38,6 @@ if(SWIFTSPH_NATIVE)
   target_compile_options(swiftsph_core PUBLIC -march=native)
 endif()
 
-foreach(module kernel hydro params io space timeline engine scenes app)
+foreach(module kernel hydro gravity params io space timeline engine scenes app)
   include(src/${module}/sources.cmake OPTIONAL)
 endforeach()

@@ -118,7 +118,7 @@ def read_log(directory):
     before its first step has 0 steps and its error as the last line."""
     with open(os.path.join(directory, "run.log")) as f:
         text = f.read()
-    particles = re.search(r"\[swiftsph\] (\d+) particles", text)
+    particles = re.search(r"\[swiftsph\] (\d+) (?:gas )?particles", text)
     steps = re.findall(r"\[swiftsph\] (\d+) steps, ", text)
     lines = [line.strip() for line in text.splitlines() if line.strip()]
     return (int(particles.group(1)) if particles else 0,

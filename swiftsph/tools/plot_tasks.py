@@ -24,14 +24,17 @@ import numpy as np
 # The task types of swiftsph, indexed by the type number in the dump, each
 # with its colour (an index into matplotlib's tab20 palette: a self task and
 # its pair share a hue).  This is the script's only copy of enum task_type
-# (swiftsph/src/engine/task_types.h) and of type_names (swiftsph/src/engine/
-# runner.c): keep the order and the names the same as there.  A
+# and of the names in the task table (swiftsph/src/engine/task_types.h,
+# task_table.c): keep the order and the names the same as there.  A
 # task_types.txt beside the dump (lines "NUMBER NAME", '#' comments) takes
 # precedence for the names when it exists.
 TASK_TYPES = (("drift", 14), ("sort", 0), ("density_self", 2),
               ("density_pair", 3), ("ghost", 4), ("force_self", 6),
               ("force_pair", 7), ("limiter", 12), ("kick2", 8),
-              ("timestep", 10), ("kick1", 9))
+              ("timestep", 10), ("kick1", 9), ("end_force", 13),
+              ("grav_multipole", 16), ("grav_multipoles_done", 17),
+              ("grav_self", 10), ("grav_pair", 11), ("grav_long_range", 5),
+              ("grav_mesh", 1), ("grav_down", 15))
 # Types that libquicksched reserves (docs/timing-format.md).
 LIBRARY_TYPES = ((-2, "mpi_send", 18), (-3, "mpi_recv", 19))
 COLOUR_INDEX = dict(TASK_TYPES + tuple((n, c) for _, n, c in LIBRARY_TYPES))

@@ -7,8 +7,12 @@ gadget.hdf5 is in Gadget's layout (a scalar BoxSize, NumPart_Total with its
 HighWord, MassTable and no Masses, float32 Coordinates, int32 ParticleIDs,
 no SmoothingLength); swift.hdf5 in SWIFT's (a Units group in units other
 than test_ic_read's internal ones, only NumPart_ThisFile, a 3-value BoxSize,
-double Coordinates, uint64 ParticleIDs).  Each bad_*.hdf5 is a small valid
-file with one defect, named after it; test_ic_read knows the values and the
+double Coordinates, uint64 ParticleIDs).  dm_only.hdf5 holds only dark
+matter (PartType1) in Gadget's way (MassTable[1], no Masses, int32 IDs, and
+Softenings, which the reader ignores); gas_and_dm.hdf5 both types in SWIFT's
+way (a Units group, dark matter without ParticleIDs).  Each bad_*.hdf5 is a
+small valid file with one defect, named after it (bad_dm_* spoil the
+PartType1 of a file with both types); test_ic_read knows the values and the
 defects.  ValueErrors from numpy/h5py mean the script itself is wrong.
 """
 import os
@@ -70,14 +74,73 @@ def swift_ic(path):
         g["ParticleIDs"] = (2**40 + i).astype(np.uint64)
 
 
-def base_ic(path, n=8):
-    """A valid periodic file of n particles in a unit box, left open (with
-    its PartType0 group) for the caller to spoil."""
+def dm_lattice(n_side, box):
+    """Positions of an n_side^3 lattice in a box of side(s) box."""
+    i = np.arange(n_side**3)
+    index = np.stack([i % n_side, i // n_side % n_side, i // n_side**2], axis=1)
+    return (index + 0.5) * np.asarray(box) / n_side
+
+
+def dm_only_ic(path):
+    n = 27
+    i = np.arange(n)
+    with h5py.File(path, "w") as f:
+        h = f.create_group("Header")
+        h.attrs["BoxSize"] = 2.0
+        h.attrs["NumPart_Total"] = np.array([0, n, 0, 0, 0, 0], dtype=np.uint32)
+        h.attrs["NumPart_Total_HighWord"] = np.zeros(6, dtype=np.uint32)
+        h.attrs["MassTable"] = np.array([0, 0.5, 0, 0, 0, 0])
+        g = f.create_group("PartType1")
+        g["Coordinates"] = dm_lattice(3, 2.0).astype(np.float32)
+        g["Velocities"] = np.stack([np.full(n, 0.1), -0.01 * i, np.zeros(n)],
+                                   axis=1).astype(np.float32)
+        g["ParticleIDs"] = (7000 + i).astype(np.int32)
+        g["Softenings"] = np.full(n, 0.01, dtype=np.float32)
+
+
+def gas_and_dm_ic(path):
+    """8 gas and 64 dark-matter particles in kpc, 2e33 g and 1e15 s (the
+    units of swift_ic); the dark matter has no ParticleIDs."""
+    n_gas, n_dm = 8, 64
+    i = np.arange(n_dm)
+    with h5py.File(path, "w") as f:
+        h = f.create_group("Header")
+        h.attrs["BoxSize"] = np.array([4000.0, 4000.0, 4000.0])
+        h.attrs["NumPart_ThisFile"] = np.array([n_gas, n_dm, 0, 0, 0, 0, 0], dtype=np.int64)
+        u = f.create_group("Units")
+        u.attrs["Unit mass in cgs (U_M)"] = np.array([2e33])
+        u.attrs["Unit length in cgs (U_L)"] = np.array([KPC_CM])
+        u.attrs["Unit time in cgs (U_t)"] = np.array([1e15])
+        u.attrs["Unit current in cgs (U_I)"] = np.array([1.0])
+        u.attrs["Unit temperature in cgs (U_T)"] = np.array([1.0])
+        g = f.create_group("PartType0")
+        g["Coordinates"] = dm_lattice(2, 4000.0)
+        g["Velocities"] = np.zeros((n_gas, 3), dtype=np.float32)
+        g["Masses"] = np.full(n_gas, 1e10)
+        g["InternalEnergy"] = np.full(n_gas, 1e4, dtype=np.float32)
+        g["ParticleIDs"] = np.arange(1, n_gas + 1, dtype=np.int64)
+        d = f.create_group("PartType1")
+        d["Coordinates"] = dm_lattice(4, 4000.0) + 100.0
+        d["Velocities"] = np.stack([100.0 * i, np.full(n_dm, 50.0), np.zeros(n_dm)],
+                                   axis=1).astype(np.float32)
+        d["Masses"] = (5e10 * (1.0 + i)).astype(np.float32)
+
+
+def base_ic(path, n=8, n_dm=0):
+    """A valid periodic file of n gas and n_dm dark-matter particles in a
+    unit box, left open (with its PartType0 group; and PartType1 when n_dm >
+    0) for the caller to spoil."""
     i = np.arange(n)
     f = h5py.File(path, "w")
     h = f.create_group("Header")
     h.attrs["BoxSize"] = np.array([1.0, 1.0, 1.0])
-    h.attrs["NumPart_Total"] = np.array([n, 0, 0, 0, 0, 0, 0], dtype=np.uint32)
+    h.attrs["NumPart_Total"] = np.array([n, n_dm, 0, 0, 0, 0, 0], dtype=np.uint32)
+    if n_dm > 0:
+        d = f.create_group("PartType1")
+        d["Coordinates"] = np.stack([(np.arange(n_dm) + 0.25) / n_dm] * 3, axis=1)
+        d["Velocities"] = np.zeros((n_dm, 3), dtype=np.float32)
+        d["Masses"] = np.full(n_dm, 3.0, dtype=np.float32)
+        d["ParticleIDs"] = (100 + np.arange(n_dm)).astype(np.int64)
     g = f.create_group("PartType0")
     g["Coordinates"] = np.stack([(i + 0.5) / n] * 3, axis=1)
     g["Velocities"] = np.zeros((n, 3), dtype=np.float32)
@@ -133,8 +196,30 @@ def write_bad_files(d):
         f, g = base_ic(os.path.join(d, name + ".hdf5"))
         spoil(f, g)
         f.close()
+    write_bad_dm_files(d)
     with open(os.path.join(d, "bad_not_hdf5.hdf5"), "w") as text:
         text.write("this is a text file, not HDF5\n")
+
+
+def write_bad_dm_files(d):
+    """Spoilers of the PartType1 group p of a file with 8 gas and 5
+    dark-matter particles, and of its Header h."""
+    spoilers = {
+        "bad_dm_no_masses": lambda h, p: p.__delitem__("Masses"),
+        "bad_dm_shape": lambda h, p: replace(p, "Coordinates", np.full((5, 4), 0.5)),
+        "bad_dm_velocities_rows": lambda h, p: replace(p, "Velocities",
+                                                       np.zeros((6, 3), dtype=np.float32)),
+        "bad_dm_negative_mass": lambda h, p: spoil_value(p, "Masses", 2, -1.0),
+        "bad_dm_outside_box": lambda h, p: spoil_value(p, "Coordinates", (4, 2), -0.5),
+        "bad_dm_float_ids": lambda h, p: replace(p, "ParticleIDs", np.arange(5.0)),
+        "bad_dm_no_group": lambda h, p: p.file.__delitem__("PartType1"),
+        "bad_other_type": lambda h, p: h.attrs.modify(
+            "NumPart_Total", np.array([8, 5, 0, 0, 3, 0, 0], dtype=np.uint32)),
+    }
+    for name, spoil in spoilers.items():
+        f, _ = base_ic(os.path.join(d, name + ".hdf5"), n_dm=5)
+        spoil(f["Header"], f["PartType1"])
+        f.close()
 
 
 def main():
@@ -144,6 +229,8 @@ def main():
     os.makedirs(d, exist_ok=True)
     gadget_ic(os.path.join(d, "gadget.hdf5"))
     swift_ic(os.path.join(d, "swift.hdf5"))
+    dm_only_ic(os.path.join(d, "dm_only.hdf5"))
+    gas_and_dm_ic(os.path.join(d, "gas_and_dm.hdf5"))
     write_bad_files(d)
     print(f"io_make_ics: wrote the IC files into {d}")
 

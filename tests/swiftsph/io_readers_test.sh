@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # io_readers_test.sh - the ctest test_snapshot_readers: writes the
-# demonstration snapshot with the C writer (test_snapshot --write) and has
-# readers_check.py open it with swiftsimio, yt and pynbody, using the
-# interpreter that scripts/python-env prepares (its venv lives in the build
-# directory; the first run installs the readers, later runs are instant).
-# Exit status: readers_check.py's (77 = no reader installed: skipped).
+# demonstration snapshots with the C writer (test_snapshot --write: gas and
+# dark matter; --write-dm-only: dark matter alone) and has readers_check.py
+# open each with swiftsimio, yt and pynbody, using the interpreter that
+# scripts/python-env prepares (its venv lives in the build directory; the
+# first run installs the readers, later runs are instant).
+# Exit status: 1 when a check of either snapshot failed, otherwise
+# readers_check.py's (77 = no reader installed: skipped).
 #
 # Usage: io_readers_test.sh TEST_SNAPSHOT_PROGRAM BUILD_DIR
 set -euo pipefail
@@ -19,9 +21,14 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
 "$writer" --write "$work/snapshot.hdf5"
+"$writer" --write-dm-only "$work/snapshot_dm.hdf5"
 # The readers' caches and matplotlib's configuration stay in the scratch dir.
 cd "$work"
-status=0
+both=0 dm_only=0
 MPLCONFIGDIR="$work/matplotlib" "$python" "$here/readers_check.py" "$work/snapshot.hdf5" ||
-  status=$?
-exit "$status"
+  both=$?
+MPLCONFIGDIR="$work/matplotlib" "$python" "$here/readers_check.py" --dm-only \
+  "$work/snapshot_dm.hdf5" || dm_only=$?
+# Both skipped (77) or both passed: that status; any failure: 1.
+if [[ "$both" = "$dm_only" ]]; then exit "$both"; fi
+exit 1

@@ -146,7 +146,7 @@ void phys_scene_start(struct app_run *run, const char *scene, int threads,
   if (!all) die(scene, "out of memory");
   for (int i = 0; i < count; i++) all[i] = overrides[i];
   all[count] = "Snapshots:time_first:1e30"; /* no snapshot files */
-  struct app_options o = {.scene = scene, .hydro = 1, .threads = threads,
+  struct app_options o = {.scene = scene, .threads = threads,
                           .max_steps = -1, .overrides = all,
                           .override_count = count + 1};
   struct sph_error err;

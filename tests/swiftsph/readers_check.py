@@ -1,10 +1,13 @@
 """readers_check.py - opens a swiftsph snapshot with swiftsimio, yt and
 pynbody and checks that each gives back the right values in the right units.
 
-Usage: readers_check.py SNAPSHOT
-  SNAPSHOT is what `test_snapshot --write SNAPSHOT` writes: 343 particles on
-  a 7 x 7 x 7 lattice in a 2 x 3 x 4 box, internal units kpc, 1e10 solar
-  masses (1.98841e43 g) and Gyr; the formulas below are test_snapshot.c's.
+Usage: readers_check.py [--dm-only] SNAPSHOT
+  SNAPSHOT is what `test_snapshot --write SNAPSHOT` writes: 343 gas
+  particles (PartType0) on a 7 x 7 x 7 lattice and 125 dark-matter ones
+  (PartType1) on a 5 x 5 x 5 lattice in a 2 x 3 x 4 box, internal units
+  kpc, 1e10 solar masses (1.98841e43 g) and Gyr; with --dm-only, what
+  `test_snapshot --write-dm-only` writes: the dark matter alone.  The
+  formulas below are test_snapshot.c's.
 
 Each reader is checked independently: one that is not installed is reported
 and skipped, one that is installed and fails (including failing to import)
@@ -22,12 +25,15 @@ import numpy as np
 
 LATTICE = 7
 PARTICLES = LATTICE**3
+DM_LATTICE = 5
+DM_PARTICLES = DM_LATTICE**3
 BOX = np.array([2.0, 3.0, 4.0])
 TIME = 0.5
 GAMMA = 5.0 / 3.0
 LENGTH_CM = 3.0856775814913673e21
 MASS_G = 1.98841e43
 TIME_S = 3.15576e16
+MSUN_G = 1.98841e33
 # swiftsimio rounds each base unit to 5 significant figures of the nearest
 # unyt unit (1.98841e43 g becomes 1e10 Msun, 3e-6 off).
 TOLERANCE = 1e-5
@@ -40,6 +46,18 @@ def expected():
     positions = (index + 0.5) * BOX / LATTICE
     densities = np.float32(10.0) + np.float32(0.5) * i.astype(np.float32)
     return positions, densities.astype(np.float64), 1000 + 3 * i
+
+
+def expected_dark_matter():
+    """Positions, masses and potentials (internal units) and IDs."""
+    i = np.arange(DM_PARTICLES)
+    index = np.stack([i % DM_LATTICE, i // DM_LATTICE % DM_LATTICE, i // DM_LATTICE**2],
+                     axis=1)
+    positions = (index + 0.25) * BOX / DM_LATTICE
+    f = i.astype(np.float32)
+    masses = np.float32(5.0) + np.float32(0.02) * f
+    potentials = np.float32(-3.0) - np.float32(0.01) * f
+    return positions, masses.astype(np.float64), potentials.astype(np.float64), 50000 + 7 * i
 
 
 def check_close(what, got, want):
@@ -58,11 +76,32 @@ def in_file_order(values, ids):
     return np.asarray(values)[np.argsort(np.asarray(ids))]
 
 
-def check_swiftsimio(path):
+def check_swiftsimio_dark_matter(data):
+    positions, masses, potentials, ids = expected_dark_matter()
+    dm = data.dark_matter
+    check_equal("n_dark_matter", data.metadata.n_dark_matter, DM_PARTICLES)
+    check_equal("PartType1 ParticleIDs", np.sort(dm.particle_ids.value), ids)
+    order_ids = dm.particle_ids.value
+    check_close("PartType1 Coordinates [cm]",
+                in_file_order(dm.coordinates.to("cm").value, order_ids), positions * LENGTH_CM)
+    # In solar masses: the float32 values would overflow in grams.
+    check_close("PartType1 Masses [Msun]", in_file_order(dm.masses.to("Msun").value, order_ids),
+                masses * MASS_G / MSUN_G)
+    check_close("PartType1 Potentials [cm^2/s^2]",
+                in_file_order(dm.potentials.to("cm**2/s**2").value, order_ids),
+                potentials * (LENGTH_CM / TIME_S)**2)
+    return f"PartType1 Potentials in {dm.potentials.units}"
+
+
+def check_swiftsimio(path, with_gas):
     import swiftsimio
 
-    positions, densities, ids = expected()
     data = swiftsimio.load(path)
+    dark_matter = check_swiftsimio_dark_matter(data)
+    if not with_gas:
+        check_equal("n_gas", data.metadata.n_gas, 0)
+        return f"swiftsimio {swiftsimio.__version__}: {dark_matter}"
+    positions, densities, ids = expected()
     gas = data.gas
     check_equal("Coordinates' units = the snapshot's length unit", gas.coordinates.units,
                 data.metadata.units.length.units)
@@ -80,17 +119,37 @@ def check_swiftsimio(path):
     if "Minimal SPH" not in data.metadata.hydro_info:
         raise AssertionError(f"hydro_info: {data.metadata.hydro_info!r}")
     return (f"swiftsimio {swiftsimio.__version__}: Coordinates in {gas.coordinates.units}, "
-            f"Densities in {gas.densities.units}")
+            f"Densities in {gas.densities.units}, {dark_matter}")
 
 
-def check_yt(path):
+def check_yt_dark_matter(ad):
+    """yt calls Masses "Mass" and does not know the Potentials' units (it
+    gives them in internal units, dimensionless)."""
+    positions, masses, potentials, ids = expected_dark_matter()
+    order_ids = ad["PartType1", "ParticleIDs"].value
+    check_equal("PartType1 ParticleIDs", np.sort(order_ids), ids)
+    check_close("PartType1 Coordinates [cm]",
+                in_file_order(ad["PartType1", "Coordinates"].to("cm").value, order_ids),
+                positions * LENGTH_CM)
+    check_close("PartType1 Mass [g]",
+                in_file_order(ad["PartType1", "Mass"].to("g").value, order_ids),
+                masses * MASS_G)
+    check_close("PartType1 Potentials [internal units]",
+                in_file_order(ad["PartType1", "Potentials"].value, order_ids), potentials)
+
+
+def check_yt(path, with_gas):
     import yt
 
     yt.set_log_level(40)
-    positions, densities, ids = expected()
     ds = yt.load(path)
     check_equal("yt's frontend", type(ds).__name__, "SwiftDataset")
     ad = ds.all_data()
+    check_yt_dark_matter(ad)
+    if not with_gas:
+        check_equal("particle types", tuple(ds.particle_types_raw), ("PartType1",))
+        return f"yt {yt.__version__}: PartType1 read"
+    positions, densities, ids = expected()
     order_ids = ad["PartType0", "ParticleIDs"].value
     check_equal("ParticleIDs", np.sort(order_ids), ids)
     coordinates = ad["PartType0", "Coordinates"]
@@ -106,12 +165,32 @@ def check_yt(path):
     return f"yt {yt.__version__}: length_unit {ds.length_unit}, Coordinates in {coordinates.units}"
 
 
-def check_pynbody(path):
+def check_pynbody_dark_matter(snap):
+    """pynbody's dm family: Potentials are "phi", Softenings "eps"."""
+    positions, masses, potentials, ids = expected_dark_matter()
+    dm = snap.dm
+    check_equal("dark-matter particles", len(dm), DM_PARTICLES)
+    order_ids = dm["iord"]
+    check_equal("dm iord", np.sort(order_ids), ids)
+    check_close("dm pos [cm]", in_file_order(dm["pos"].in_units("cm"), order_ids),
+                positions * LENGTH_CM)
+    check_close("dm mass [g]", in_file_order(dm["mass"].in_units("g"), order_ids),
+                masses * MASS_G)
+    check_close("dm phi [cm^2/s^2]", in_file_order(dm["phi"].in_units("cm**2 s**-2"), order_ids),
+                potentials * (LENGTH_CM / TIME_S)**2)
+    return f"dm phi in {dm['phi'].units}"
+
+
+def check_pynbody(path, with_gas):
     import pynbody
 
-    positions, densities, ids = expected()
     snap = pynbody.load(path)
     check_equal("pynbody's loader", type(snap).__name__, "SwiftSnap")
+    dark_matter = check_pynbody_dark_matter(snap)
+    if not with_gas:
+        check_equal("families", [f.name for f in snap.families()], ["dm"])
+        return f"pynbody {pynbody.__version__}: {dark_matter}"
+    positions, densities, ids = expected()
     check_equal("gas particles", len(snap.gas), PARTICLES)
     order_ids = snap.gas["iord"]
     check_equal("iord", np.sort(order_ids), ids)
@@ -120,15 +199,19 @@ def check_pynbody(path):
     check_close("rho [g/cm^3]", in_file_order(snap.gas["rho"].in_units("g cm**-3"), order_ids),
                 densities * MASS_G / LENGTH_CM**3)
     check_close("time [s]", snap.properties["time"].in_units("s"), TIME * TIME_S)
-    return f"pynbody {pynbody.__version__}: pos in {snap.gas['pos'].units}"
+    return f"pynbody {pynbody.__version__}: pos in {snap.gas['pos'].units}, {dark_matter}"
 
 
 READERS = {"swiftsimio": check_swiftsimio, "yt": check_yt, "pynbody": check_pynbody}
 
 
 def main():
-    if len(sys.argv) != 2:
-        sys.exit("usage: readers_check.py SNAPSHOT")
+    args = sys.argv[1:]
+    with_gas = args[:1] != ["--dm-only"]
+    if not with_gas:
+        args = args[1:]
+    if len(args) != 1:
+        sys.exit("usage: readers_check.py [--dm-only] SNAPSHOT")
     # Debian's matplotlib toolkits next to the venv's matplotlib: harmless.
     warnings.filterwarnings("ignore", message="Unable to import Axes3D")
     passed = failed = skipped = 0
@@ -138,7 +221,7 @@ def main():
             skipped += 1
             continue
         try:
-            print(f"PASS {check(sys.argv[1])}")
+            print(f"PASS {check(args[0], with_gas)}")
             passed += 1
         except Exception:  # any failure of an installed reader fails the test
             print(f"FAIL {name}:\n{traceback.format_exc()}")

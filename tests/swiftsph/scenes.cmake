@@ -102,7 +102,7 @@ sph_scene_check(high_mach_sod
 sph_scene_run(slab_layers gresho
   "-P Scene:resolution:16 -P TimeIntegration:time_end:0.01 -P Snapshots:delta_time:0.01")
 sph_scene_check(slab_layers "'${SCENES_ANALYSIS_DIR}/check_snapshot.py' gresho_0001.hdf5"
-  "grep -q '^\\[swiftsph\\] 3328 particles' run.log")
+  "grep -q '^\\[swiftsph\\] 3328 gas particles' run.log")
 
 # Pairing: a uniform box at rest settling from a glass perturbed by +-0.2
 # spacings, 16^3 particles to t = 3 (three sound crossings), with the

@@ -7,7 +7,9 @@ Each case runs the program in a fresh empty directory on one kind of bad
 input: malformed YAML, an unknown parameter, a bad -P value, an unknown
 scene, a missing IC file, and IC files (written here with h5py in the
 SWIFT/Gadget layout) with a negative mass, a negative smoothing length and
-a particle outside the periodic box.  Each must exit non-zero, print
+a particle outside the periodic box, and bad gravity settings (a negative
+opening angle, no softening, a PM mesh too coarse for the tree's cut-off or
+odd, force checks without gravity).  Each must exit non-zero, print
 exactly one line on stderr that names the file, key or value at fault, and
 leave no snapshot (.hdf5 other than the IC file) behind.  Finally a good IC
 file runs 3 steps with --hydro: exit 0, and its snapshot holds every
@@ -99,6 +101,11 @@ def bad_ics(dataset, index, value):
     return [PARAMS, ics((dataset, index, value))]
 
 
+# the gravity scenes, small
+PLUMMER = ["--scene", "plummer", "-P", "Scene:resolution:8"]
+CLUSTERED = ["--scene", "clustered-box", "-P", "Scene:resolution:16", "-P",
+             "Scene:clumps:4"]
+
 # name, files to write, arguments, substrings the one error line must hold
 CASES = [
     ("malformed YAML", [text_file("params.yml", "SPH:\n  kernel: [cubic\n")],
@@ -118,6 +125,18 @@ CASES = [
      ["ics.hdf5", "SmoothingLength", "-0.1", "ID 6"]),
     ("particle outside the box", bad_ics("Coordinates", (3, 1), 1.25), IC_RUN,
      ["ics.hdf5", "Coordinates[1]", "1.25", "ID 4"]),
+    ("negative opening angle", [], PLUMMER + ["-P", "Gravity:theta_cr:-0.5"],
+     ["Gravity:theta_cr", "-0.5"]),
+    ("no softening", [], PLUMMER + ["-P", "Gravity:max_physical_DM_softening:0"],
+     ["Gravity:max_physical_DM_softening", "must be > 0"]),
+    ("mesh too small for the tree's reach", [],
+     CLUSTERED + ["-P", "Gravity:mesh_side_length:8"],
+     ["Gravity:mesh_side_length", "8", "too small"]),
+    ("odd mesh", [], CLUSTERED + ["-P", "Gravity:mesh_side_length:33"],
+     ["Gravity:mesh_side_length", "33", "even"]),
+    ("force checks without gravity", [],
+     ["--scene", "sedov", "--gravity-force-checks", "10"],
+     ["--gravity-force-checks", "gravity is off"]),
 ]
 
 

@@ -273,7 +273,7 @@ struct leaf_bounds {
 static void record_leaf_h_max(struct cell *c, void *ctx) {
   struct leaf_bounds *b = ctx;
   if (c->split) return;
-  for (int i = 0; i < c->count; i++) b->h_max[&c->parts[i] - b->first] = c->h_max;
+  for (int i = 0; i < c->hydro.count; i++) b->h_max[&c->hydro.parts[i] - b->first] = c->hydro.h_max;
 }
 
 /* Diagnostic: particles whose h the ghost raised above the h_max their

@@ -1,8 +1,9 @@
 /* test_snapshot.c - tests of the snapshot writer (io/snapshot.h) and of the
  * unit functions it relies on (io/units.h).
  *
- * The particles live in an array of structs with padding, as the
- * application's do, so every field is handed over with a stride.  Each
+ * The particles live in arrays of structs with padding, as the
+ * application's do, so every field is handed over with a stride: gas
+ * (PartType0) and dark matter (PartType1), each type alone or both.  Each
  * snapshot is read back with the plain HDF5 C API (not the module's own
  * helpers) and compared value by value: datasets, their types, unit
  * exponents and conversion factors, every metadata attribute, and the form
@@ -13,8 +14,9 @@
  * honestly, with RLIMIT_FSIZE: the kernel refuses writes past the limit.
  *
  * `test_snapshot --write PATH` only writes the demonstration snapshot (the
- * lattice below) that readers_check.py opens with swiftsimio, yt and
- * pynbody; readers_check.py knows the same formulas. */
+ * gas and dark-matter lattices below) that readers_check.py opens with
+ * swiftsimio, yt and pynbody, `--write-dm-only PATH` the same without the
+ * gas; readers_check.py knows the same formulas. */
 #define _POSIX_C_SOURCE 200809L
 
 #include "io/snapshot.h"
@@ -41,7 +43,17 @@ struct test_particle {
   char padding[4];
 };
 
+/* A dark-matter particle, laid out differently from the gas on purpose. */
+struct test_dm_particle {
+  long long id;
+  float mass;
+  double x[3];
+  float softening, potential;
+  float v[3];
+};
+
 enum { LATTICE = 7, PARTICLES = LATTICE * LATTICE * LATTICE };
+enum { DM_LATTICE = 5, DM_PARTICLES = DM_LATTICE * DM_LATTICE * DM_LATTICE };
 /* More than two of snapshot.c's blocks of 65536 particles. */
 enum { MANY_PARTICLES = 150000 };
 
@@ -70,12 +82,39 @@ static void fill_particle(struct test_particle *p, long long i) {
   p->id = 1000 + 3 * i;
 }
 
-static struct test_particle *make_particles(long long n) {
-  struct test_particle *p = calloc((size_t)n, sizeof *p);
+/* Dark-matter particle i of a 5 x 5 x 5 lattice filling BOX, shifted by a
+ * quarter cell from the cell centres. */
+static void fill_dm_particle(struct test_dm_particle *p, long long i) {
+  const long long index[3] = {i % DM_LATTICE, i / DM_LATTICE % DM_LATTICE,
+                              i / (DM_LATTICE * DM_LATTICE)};
+  for (int axis = 0; axis < 3; axis++) {
+    p->x[axis] = (index[axis] + 0.25) * BOX[axis] / DM_LATTICE;
+    p->v[axis] = 0.1f * (float)(axis + 1) * (float)index[axis];
+  }
+  p->mass = 5.0f + 0.02f * i;
+  p->softening = 0.05f;
+  p->potential = -3.0f - 0.01f * i;
+  p->id = 50000 + 7 * i;
+}
+
+static void *allocate_or_exit(size_t count, size_t size) {
+  void *p = calloc(count ? count : 1, size);
   if (!p) {
     perror("calloc");
     exit(2);
   }
+  return p;
+}
+
+static struct test_dm_particle *make_dm_particles(long long n) {
+  struct test_dm_particle *p = allocate_or_exit((size_t)n, sizeof *p);
+  for (long long i = 0; i < n; i++)
+    fill_dm_particle(&p[i], i);
+  return p;
+}
+
+static struct test_particle *make_particles(long long n) {
+  struct test_particle *p = allocate_or_exit((size_t)n, sizeof *p);
   for (long long i = 0; i < n; i++)
     fill_particle(&p[i], i);
   return p;
@@ -83,16 +122,18 @@ static struct test_particle *make_particles(long long n) {
 
 /* ---- What is written ---------------------------------------------------------- */
 
-enum { FIELDS = 7 };
+enum { FIELDS = 7, DM_FIELDS = 6 };
 
-/* The expected stored form of each field, in the order of make_fields:
- * its type in the file ('d' double, 'f' float, 'l' int64) and unit
- * expression. */
-static const struct {
+/* The expected stored form of a field: its type in the file ('d' double,
+ * 'f' float, 'l' int64) and unit expression. */
+struct stored_form {
   const char *name;
   char type;
   const char *expression;
-} stored[FIELDS] = {
+};
+
+/* Those of make_fields's fields, in its order. */
+static const struct stored_form stored[FIELDS] = {
     {"Coordinates", 'd', "a U_L [ cm ]"},
     {"Velocities", 'f', "U_L U_t^-1 [ cm s^-1 ]"},
     {"Masses", 'f', "U_M [ g ]"},
@@ -100,6 +141,16 @@ static const struct {
     {"InternalEnergies", 'f', "a^-2 U_L^2 U_t^-2 [ cm^2 s^-2 ]"},
     {"Densities", 'f', "a^-3 U_M U_L^-3 [ g cm^-3 ]"},
     {"ParticleIDs", 'l', "[ - ]"},
+};
+
+/* Those of make_dm_fields's fields, in its order. */
+static const struct stored_form dm_stored[DM_FIELDS] = {
+    {"Coordinates", 'd', "a U_L [ cm ]"},
+    {"Velocities", 'f', "U_L U_t^-1 [ cm s^-1 ]"},
+    {"Masses", 'f', "U_M [ g ]"},
+    {"ParticleIDs", 'l', "[ - ]"},
+    {"Softenings", 'f', "a U_L [ cm ]"},
+    {"Potentials", 'f', "a^-1 U_L^2 U_t^-2 [ cm^2 s^-2 ]"},
 };
 
 /* HDF5's file type for a code of `stored` (type ids are not constants). */
@@ -142,6 +193,20 @@ static void make_fields(const struct test_particle *p, struct io_field f[FIELDS]
   memcpy(f, fields, sizeof fields);
 }
 
+static void make_dm_fields(const struct test_dm_particle *p, struct io_field f[DM_FIELDS]) {
+  const size_t stride = sizeof *p;
+  const struct io_field fields[DM_FIELDS] = {
+      {"Coordinates", "Positions", IO_DOUBLE, 3, p->x, stride, {0, 1, 0, 0, 0}, 1},
+      {"Velocities", "Velocities", IO_FLOAT, 3, p->v, stride, {0, 1, -1, 0, 0}, 0},
+      {"Masses", "Masses", IO_FLOAT, 1, &p->mass, stride, {1, 0, 0, 0, 0}, 0},
+      {"ParticleIDs", "IDs", IO_INT64, 1, &p->id, stride, {0, 0, 0, 0, 0}, 0},
+      {"Softenings", "Softenings", IO_FLOAT, 1, &p->softening, stride, {0, 1, 0, 0, 0}, 1},
+      {"Potentials", "Potentials", IO_FLOAT, 1, &p->potential, stride, {0, 2, -2, 0, 0},
+       -1},
+  };
+  memcpy(f, fields, sizeof fields);
+}
+
 static const struct io_attribute HYDRO[] = {
     {"Scheme", "Minimal SPH", 0},
     {"Kernel function", "Cubic spline", 0},
@@ -159,14 +224,23 @@ static const struct io_attribute PARAMETERS[] = {
     {"InitialConditions:periodic", "yes", 0},
 };
 
-static struct snapshot_header make_header(long long particles, double time) {
+static const struct io_attribute GRAVITY[] = {
+    {"Opening angle", NULL, 0.5},
+    {"MAC", "geometric", 0},
+};
+
+/* The header of a run with hydro, and with self gravity when gravity. */
+static struct snapshot_header make_header(int gravity, double time) {
   struct snapshot_header h = {
       .time = time,
-      .particles = particles,
       .periodic = 1,
       .units = &TEST_UNITS,
+      .hydro = 1,
+      .self_gravity = gravity,
       .hydro_scheme = HYDRO,
       .hydro_scheme_count = sizeof HYDRO / sizeof HYDRO[0],
+      .gravity_scheme = GRAVITY,
+      .gravity_scheme_count = sizeof GRAVITY / sizeof GRAVITY[0],
       .parameters = PARAMETERS,
       .parameter_count = sizeof PARAMETERS / sizeof PARAMETERS[0],
       .run_name = "io test run",
@@ -175,15 +249,37 @@ static struct snapshot_header make_header(long long particles, double time) {
   return h;
 }
 
-/* Writes n lattice particles with all fields; returns snapshot_write's result. */
-static int write_lattice(const char *path, long long n, double time, struct sph_error *e) {
-  struct test_particle *p = make_particles(n);
-  struct io_field fields[FIELDS];
-  make_fields(p, fields);
-  const struct snapshot_header h = make_header(n, time);
-  const int status = snapshot_write(path, &h, fields, FIELDS, e);
-  free(p);
+/* The particle counts of a snapshot: gas and dark matter. */
+struct counts {
+  long long gas, dm;
+};
+
+/* Writes c.gas lattice gas particles and c.dm dark-matter ones with all
+ * their fields, each type only when it has particles (a run without gas
+ * has no hydro); returns snapshot_write's result. */
+static int write_particles(const char *path, struct counts c, double time,
+                           struct sph_error *e) {
+  struct test_particle *gas = make_particles(c.gas);
+  struct test_dm_particle *dm = make_dm_particles(c.dm);
+  struct io_field gas_fields[FIELDS], dm_fields[DM_FIELDS];
+  make_fields(gas, gas_fields);
+  make_dm_fields(dm, dm_fields);
+  struct io_particle_group groups[2];
+  int count = 0;
+  if (c.gas > 0) groups[count++] = (struct io_particle_group){0, c.gas, gas_fields, FIELDS};
+  if (c.dm > 0) groups[count++] = (struct io_particle_group){1, c.dm, dm_fields, DM_FIELDS};
+  struct snapshot_header h = make_header(c.dm > 0, time);
+  h.hydro = c.gas > 0;
+  if (!h.hydro) h.hydro_scheme_count = 0;
+  const int status = snapshot_write(path, &h, groups, count, e);
+  free(dm);
+  free(gas);
   return status;
+}
+
+/* Writes n gas particles only. */
+static int write_lattice(const char *path, long long n, double time, struct sph_error *e) {
+  return write_particles(path, (struct counts){n, 0}, time, e);
 }
 
 /* ---- Reading back with the plain HDF5 API ------------------------------------- */
@@ -283,9 +379,9 @@ static int has_file_type(hid_t file, const char *path, hid_t want) {
 
 /* ---- Checks of a written file ------------------------------------------------- */
 
-static void check_header(hid_t file, long long n, double time) {
+static void check_header(hid_t file, struct counts c, double time) {
   double box[3] = {0}, mass_table[7] = {1};
-  long long this_file[7] = {0}, total[7] = {0}, high[7] = {1};
+  long long this_file[7] = {0}, total[7] = {0}, high[7] = {1}, can_have[7] = {0};
   CHECK(read_numbers(file, "Header", "BoxSize", H5T_NATIVE_DOUBLE, box, 3) == 0);
   for (int axis = 0; axis < 3; axis++)
     CHECK(box[axis] == BOX[axis]);
@@ -295,9 +391,12 @@ static void check_header(hid_t file, long long n, double time) {
   CHECK(read_numbers(file, "Header", "NumPart_Total_HighWord", H5T_NATIVE_LLONG, high, 7) ==
         0);
   CHECK(read_numbers(file, "Header", "MassTable", H5T_NATIVE_DOUBLE, mass_table, 7) == 0);
-  CHECK(this_file[0] == n && total[0] == n && high[0] == 0);
-  for (int type = 1; type < 7; type++)
-    CHECK(this_file[type] == 0 && total[type] == 0 && high[type] == 0);
+  CHECK(read_numbers(file, "Header", "CanHaveTypes", H5T_NATIVE_LLONG, can_have, 7) == 0);
+  const long long want[7] = {c.gas, c.dm};
+  for (int type = 0; type < 7; type++) {
+    CHECK(this_file[type] == want[type] && total[type] == want[type] && high[type] == 0);
+    CHECK(can_have[type] == (want[type] > 0));
+  }
   for (int type = 0; type < 7; type++)
     CHECK(mass_table[type] == 0.0);
   check_int(file, "Header", "NumFilesPerSnapshot", 1);
@@ -311,7 +410,7 @@ static void check_header(hid_t file, long long n, double time) {
   CHECK_CONTAINS(read_string(file, "Header", "Snapshot date", date, sizeof date), " UTC");
 }
 
-static void check_metadata(hid_t file) {
+static void check_metadata(hid_t file, struct counts c) {
   const char *unit_groups[2] = {"Units", "InternalCodeUnits"};
   for (int g = 0; g < 2; g++) {
     for (int b = 0; b < UNIT_BASE_COUNT; b++)
@@ -320,27 +419,40 @@ static void check_metadata(hid_t file) {
   }
   check_int(file, "Cosmology", "Cosmological run", 0);
   check_int(file, "Policy", "cosmological integration", 0);
-  check_int(file, "Policy", "hydro", 1);
+  check_int(file, "Policy", "hydro", c.gas > 0);
+  check_int(file, "Policy", "self gravity", c.dm > 0);
   check_string(file, "Parameters", "InitialConditions:periodic", "1");
   check_string(file, "Parameters", "Snapshots:basename", "snap");
   check_string(file, "Parameters", "Hydro:CFL_condition", "0.1");
   check_string(file, "Parameters", "TimeIntegration:dt_max", "0.33333333333333331");
-  check_string(file, "HydroScheme", "Scheme", "Minimal SPH");
-  check_string(file, "HydroScheme", "Kernel function", "Cubic spline");
-  check_double(file, "HydroScheme", "Adiabatic index", 5.0 / 3.0);
-  check_double(file, "HydroScheme", "Dimension", 3);
+  /* GravityScheme only with gravity; HydroScheme always (yt needs it). */
+  CHECK(H5Lexists(file, "HydroScheme", H5P_DEFAULT) > 0);
+  CHECK(H5Lexists(file, "GravityScheme", H5P_DEFAULT) == (c.dm > 0));
+  if (c.gas > 0) {
+    check_string(file, "HydroScheme", "Scheme", "Minimal SPH");
+    check_string(file, "HydroScheme", "Kernel function", "Cubic spline");
+    check_double(file, "HydroScheme", "Adiabatic index", 5.0 / 3.0);
+    check_double(file, "HydroScheme", "Dimension", 3);
+  }
+  if (c.dm > 0) {
+    check_double(file, "GravityScheme", "Opening angle", 0.5);
+    check_string(file, "GravityScheme", "MAC", "geometric");
+  }
   check_string(file, "Code", "Code", "SWIFT");
   H5G_info_t info;
   CHECK(H5Gget_info_by_name(file, "SubgridScheme", &info, H5P_DEFAULT) >= 0 &&
         info.nlinks == 0);
 }
 
-/* The per-dataset attributes of field f (as make_fields wrote it). */
-static void check_field_attributes(hid_t file, const struct io_field *f, int index) {
+/* The per-dataset attributes of field f of `group` (as written), whose
+ * stored form is `form`. */
+static void check_field_attributes(hid_t file, const char *group, const struct io_field *f,
+                                   const struct stored_form *form) {
   static const char *const exponent_names[UNIT_BASE_COUNT] = {
       "U_M exponent", "U_L exponent", "U_t exponent", "U_I exponent", "U_T exponent"};
   char path[64];
-  snprintf(path, sizeof path, "PartType0/%s", f->name);
+  snprintf(path, sizeof path, "%s/%s", group, f->name);
+  io_check_text(f->name, form->name, __FILE__, __LINE__, "field name");
   for (int b = 0; b < UNIT_BASE_COUNT; b++)
     check_double(file, path, exponent_names[b], f->exponents[b]);
   check_double(file, path, "a-scale exponent", f->a_exponent);
@@ -353,13 +465,13 @@ static void check_field_attributes(hid_t file, const struct io_field *f, int ind
   check_double(file, path,
                "Conversion factor to physical CGS (including cosmological corrections)",
                cgs);
-  check_string(file, path, "Expression for physical CGS units", stored[index].expression);
+  check_string(file, path, "Expression for physical CGS units", form->expression);
   check_string(file, path, "Description", f->description);
   check_int(file, path, "Is Compressed", 0);
   check_string(file, path, "Lossy compression filter", "None");
   check_int(file, path, "Value stored as physical", 0);
   check_int(file, path, "Property can be converted to comoving", 1);
-  CHECK(has_file_type(file, path, file_type_of(stored[index].type)));
+  CHECK(has_file_type(file, path, file_type_of(form->type)));
 }
 
 /* Every value of every field of n lattice particles. */
@@ -393,6 +505,38 @@ static void check_values(hid_t file, long long n) {
   free(ids), free(scalars), free(v), free(x), free(want);
 }
 
+/* Every value of every PartType1 field of n dark-matter particles. */
+static void check_dm_values(hid_t file, long long n) {
+  struct test_dm_particle *want = make_dm_particles(n);
+  double *x = allocate_or_exit(3 * (size_t)n, sizeof *x);
+  float *v = allocate_or_exit(3 * (size_t)n, sizeof *v),
+        *scalars = allocate_or_exit((size_t)n, sizeof *scalars);
+  long long *ids = allocate_or_exit((size_t)n, sizeof *ids);
+  CHECK(read_dataset(file, "PartType1/Coordinates", H5T_NATIVE_DOUBLE, x, n, 3) == 0);
+  CHECK(read_dataset(file, "PartType1/Velocities", H5T_NATIVE_FLOAT, v, n, 3) == 0);
+  CHECK(read_dataset(file, "PartType1/ParticleIDs", H5T_NATIVE_LLONG, ids, n, 1) == 0);
+  long long wrong = 0;
+  for (long long i = 0; i < n; i++) {
+    for (int axis = 0; axis < 3; axis++)
+      wrong += x[3 * i + axis] != want[i].x[axis] || v[3 * i + axis] != want[i].v[axis];
+    wrong += ids[i] != want[i].id;
+  }
+  const size_t offsets[3] = {offsetof(struct test_dm_particle, mass),
+                             offsetof(struct test_dm_particle, softening),
+                             offsetof(struct test_dm_particle, potential)};
+  const char *names[3] = {"PartType1/Masses", "PartType1/Softenings",
+                          "PartType1/Potentials"};
+  for (int k = 0; k < 3; k++) {
+    CHECK(read_dataset(file, names[k], H5T_NATIVE_FLOAT, scalars, n, 1) == 0);
+    for (long long i = 0; i < n; i++)
+      wrong += scalars[i] != *(const float *)((const char *)&want[i] + offsets[k]);
+  }
+  if (wrong)
+    fprintf(stderr, "%lld dark-matter values differ from what was written\n", wrong);
+  CHECK(wrong == 0);
+  free(ids), free(scalars), free(v), free(x), free(want);
+}
+
 /* Each attribute's form: a fixed-length string or a 1-D array of numbers. */
 static herr_t check_attribute_form(hid_t loc, const char *name, const H5A_info_t *info,
                                    void *count) {
@@ -418,35 +562,56 @@ static int check_forms_of(hid_t file, const char *object) {
   return count;
 }
 
-static void check_all_forms(hid_t file) {
+/* The attributes of every dataset of `group`, whose forms are given. */
+static int check_group_forms(hid_t file, const char *group, const struct stored_form *forms,
+                             int count) {
+  int attributes = 0;
+  for (int f = 0; f < count; f++) {
+    char path[64];
+    snprintf(path, sizeof path, "%s/%s", group, forms[f].name);
+    attributes += check_forms_of(file, path);
+  }
+  return attributes;
+}
+
+static void check_all_forms(hid_t file, struct counts c) {
   const char *groups[] = {"Header", "Units",      "InternalCodeUnits", "Cosmology",
                           "Policy", "Parameters", "HydroScheme",       "Code"};
   int count = 0;
   for (size_t g = 0; g < sizeof groups / sizeof groups[0]; g++)
     count += check_forms_of(file, groups[g]);
-  for (int f = 0; f < FIELDS; f++) {
-    char path[64];
-    snprintf(path, sizeof path, "PartType0/%s", stored[f].name);
-    count += check_forms_of(file, path);
-  }
+  if (c.gas > 0) count += check_group_forms(file, "PartType0", stored, FIELDS);
+  if (c.dm > 0)
+    count += check_forms_of(file, "GravityScheme") +
+             check_group_forms(file, "PartType1", dm_stored, DM_FIELDS);
   CHECK(count > 100);
+  /* The groups above, SubgridScheme, a particle group per type, and
+   * GravityScheme with the dark matter. */
   H5G_info_t root;
-  CHECK(H5Gget_info(file, &root) >= 0 && root.nlinks == 10);
+  CHECK(H5Gget_info(file, &root) >= 0 &&
+        root.nlinks == 9 + (hsize_t)(c.gas > 0) + 2 * (hsize_t)(c.dm > 0));
 }
 
-static void check_snapshot(const char *path, long long n, double time) {
+static void check_snapshot(const char *path, struct counts c, double time) {
   hid_t file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
   CHECK(file >= 0);
   if (file < 0) return;
   const struct test_particle p0 = {0};
-  struct io_field fields[FIELDS];
+  const struct test_dm_particle dm0 = {0};
+  struct io_field fields[FIELDS], dm_fields[DM_FIELDS];
   make_fields(&p0, fields);
-  check_header(file, n, time);
-  check_metadata(file);
-  for (int f = 0; f < FIELDS; f++)
-    check_field_attributes(file, &fields[f], f);
-  check_all_forms(file);
-  check_values(file, n);
+  make_dm_fields(&dm0, dm_fields);
+  check_header(file, c, time);
+  check_metadata(file, c);
+  for (int f = 0; f < FIELDS && c.gas > 0; f++)
+    check_field_attributes(file, "PartType0", &fields[f], &stored[f]);
+  for (int f = 0; f < DM_FIELDS && c.dm > 0; f++)
+    check_field_attributes(file, "PartType1", &dm_fields[f], &dm_stored[f]);
+  CHECK(H5Lexists(file, "PartType0", H5P_DEFAULT) == (c.gas > 0));
+  CHECK(H5Lexists(file, "PartType1", H5P_DEFAULT) == (c.dm > 0));
+  check_all_forms(file, c);
+  if (c.gas > 0) check_values(file, c.gas);
+  if (c.dm > 0) check_dm_values(file, c.dm);
   H5Fclose(file);
 }
 
@@ -484,9 +649,25 @@ static void test_round_trip(const char *dir) {
   io_join(path, sizeof path, dir, "snap_0000.hdf5");
   CHECK(write_lattice(path, PARTICLES, 0.5, &e) == 0);
   if (e.msg[0]) fprintf(stderr, "unexpected error: %s\n", e.msg);
-  check_snapshot(path, PARTICLES, 0.5);
+  check_snapshot(path, (struct counts){PARTICLES, 0}, 0.5);
   CHECK(io_count_entries(dir, 1) == 1); /* no temporary left */
   remove(path);
+}
+
+/* Gas and dark matter in one file; then dark matter alone (a gravity-only
+ * run: no PartType0, no HydroScheme, Policy hydro 0). */
+static void test_particle_types(const char *dir) {
+  const struct counts cases[2] = {{PARTICLES, DM_PARTICLES}, {0, DM_PARTICLES}};
+  for (int k = 0; k < 2; k++) {
+    char path[4096];
+    struct sph_error e = {""};
+    io_join(path, sizeof path, dir, "types.hdf5");
+    CHECK(write_particles(path, cases[k], 0.75, &e) == 0);
+    if (e.msg[0]) fprintf(stderr, "unexpected error: %s\n", e.msg);
+    check_snapshot(path, cases[k], 0.75);
+    CHECK(io_count_entries(dir, 1) == 1);
+    remove(path);
+  }
 }
 
 /* A bare file name is written into the current directory. */
@@ -511,9 +692,10 @@ static void test_float_coordinates(const char *dir) {
   make_fields(p, fields);
   fields[0].type = IO_FLOAT;
   fields[0].data = p->x_float;
-  const struct snapshot_header h = make_header(PARTICLES, 0.0);
-  CHECK(snapshot_write(io_join(path, sizeof path, dir, "float.hdf5"), &h, fields, FIELDS,
-                       &e) == 0);
+  const struct snapshot_header h = make_header(0, 0.0);
+  const struct io_particle_group gas = {0, PARTICLES, fields, FIELDS};
+  CHECK(snapshot_write(io_join(path, sizeof path, dir, "float.hdf5"), &h, &gas, 1, &e) ==
+        0);
   hid_t file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
   double *x = malloc(3 * PARTICLES * sizeof *x);
   CHECK(has_file_type(file, "PartType0/Coordinates", H5T_IEEE_F64LE));
@@ -541,26 +723,61 @@ static void test_many_blocks(const char *dir) {
 
 /* A write that must fail before creating anything, with a message holding
  * `part`. */
-static void expect_rejected(const char *dir, const struct snapshot_header *h,
-                            const struct io_field *fields, int count, const char *part) {
+static void expect_groups_rejected(const char *dir, const struct snapshot_header *h,
+                                   const struct io_particle_group *groups, int count,
+                                   const char *part) {
   char path[4096];
   struct sph_error e = {""};
   io_join(path, sizeof path, dir, "rejected.hdf5");
-  CHECK(snapshot_write(path, h, fields, count, &e) == -1);
+  CHECK(snapshot_write(path, h, groups, count, &e) == -1);
   CHECK_CONTAINS(e.msg, path);
   CHECK_CONTAINS(e.msg, part);
   CHECK(strchr(e.msg, '\n') == NULL);
   CHECK(io_count_entries(dir, 0) == 0);
 }
 
+/* expect_groups_rejected for a gas group of PARTICLES with these fields. */
+static void expect_rejected(const char *dir, const struct snapshot_header *h,
+                            const struct io_field *fields, int count, const char *part) {
+  const struct io_particle_group gas = {0, PARTICLES, fields, count};
+  expect_groups_rejected(dir, h, &gas, 1, part);
+}
+
+/* Groups that are wrong as a whole: no group, a type out of range or twice,
+ * a negative count, a dark-matter group without Coordinates. */
+static void test_bad_groups(const char *dir) {
+  struct test_particle *p = make_particles(PARTICLES);
+  struct test_dm_particle *dm = make_dm_particles(DM_PARTICLES);
+  struct io_field f[FIELDS], dm_f[DM_FIELDS];
+  make_fields(p, f);
+  make_dm_fields(dm, dm_f);
+  const struct snapshot_header h = make_header(1, 0.0);
+  struct io_particle_group g[2] = {{0, PARTICLES, f, FIELDS},
+                                   {1, DM_PARTICLES, dm_f, DM_FIELDS}};
+  expect_groups_rejected(dir, &h, g, 0, "no particle groups given");
+  g[1].type = 7;
+  expect_groups_rejected(dir, &h, g, 2, "particle type 7 given (0 to 6 allowed)");
+  g[1].type = 0;
+  expect_groups_rejected(dir, &h, g, 2, "particle type 0 is given twice");
+  g[1] = (struct io_particle_group){1, -3, dm_f, DM_FIELDS};
+  expect_groups_rejected(dir, &h, g, 2, "PartType1: -3 particles");
+  g[1] = (struct io_particle_group){1, DM_PARTICLES, dm_f + 1, DM_FIELDS - 1};
+  expect_groups_rejected(dir, &h, g, 2, "PartType1: no Coordinates field given");
+  dm_f[4].stride = 2;
+  g[1] = (struct io_particle_group){1, DM_PARTICLES, dm_f, DM_FIELDS};
+  expect_groups_rejected(dir, &h, g, 2, "PartType1: field Softenings has stride 2");
+  free(dm);
+  free(p);
+}
+
 static void test_bad_input(const char *dir) {
   struct test_particle *p = make_particles(PARTICLES);
   struct io_field f[FIELDS];
-  struct snapshot_header h = make_header(PARTICLES, 0.0);
+  struct snapshot_header h = make_header(0, 0.0);
   make_fields(p, f);
-  expect_rejected(dir, &h, f + 1, FIELDS - 1, "no Coordinates field");
+  expect_rejected(dir, &h, f + 1, FIELDS - 1, "PartType0: no Coordinates field");
   f[3].components = 2;
-  expect_rejected(dir, &h, f, FIELDS, "field SmoothingLengths has 2 components");
+  expect_rejected(dir, &h, f, FIELDS, "PartType0: field SmoothingLengths has 2 components");
   make_fields(p, f);
   f[2].name = "Velocities";
   expect_rejected(dir, &h, f, FIELDS, "field Velocities is given twice");
@@ -575,9 +792,7 @@ static void test_bad_input(const char *dir) {
   expect_rejected(dir, &h, f, FIELDS, "field InternalEnergies has no data");
   h.box[1] = -1.0;
   expect_rejected(dir, &h, f, FIELDS, "BoxSize[1] is -1");
-  h = make_header(-5, 0.0);
-  expect_rejected(dir, &h, f, FIELDS, "-5 particles");
-  h = make_header(PARTICLES, 0.0);
+  h = make_header(0, 0.0);
   h.units = NULL;
   expect_rejected(dir, &h, f, FIELDS, "no unit system");
   free(p);
@@ -621,26 +836,31 @@ static void test_failure_keeps_old_file(const char *dir) {
   CHECK(io_count_entries(dir, 1) == 1); /* and no temporary */
   CHECK(write_lattice(path, PARTICLES, 3.0, &e) == 0);
   CHECK(snapshot_time(path) == 3.0);
-  check_snapshot(path, PARTICLES, 3.0);
+  check_snapshot(path, (struct counts){PARTICLES, 0}, 3.0);
   CHECK(io_count_entries(dir, 1) == 1);
   remove(path);
 }
 
-static int write_demo(const char *path) {
+/* The demonstration snapshot: both lattices, or only the dark matter. */
+static int write_demo(const char *path, int with_gas) {
   struct sph_error e = {""};
-  if (write_lattice(path, PARTICLES, 0.5, &e) == 0) return 0;
+  const struct counts c = {with_gas ? PARTICLES : 0, DM_PARTICLES};
+  if (write_particles(path, c, 0.5, &e) == 0) return 0;
   fprintf(stderr, "test_snapshot: %s\n", e.msg);
   return 1;
 }
 
 int main(int argc, char **argv) {
-  if (argc == 3 && strcmp(argv[1], "--write") == 0) return write_demo(argv[2]);
+  if (argc == 3 && strcmp(argv[1], "--write") == 0) return write_demo(argv[2], 1);
+  if (argc == 3 && strcmp(argv[1], "--write-dm-only") == 0) return write_demo(argv[2], 0);
   char dir[4096];
   io_make_scratch_dir(dir, sizeof dir);
   test_units();
   test_bad_input(dir);
+  test_bad_groups(dir);
   test_missing_directory(dir);
   test_round_trip(dir);
+  test_particle_types(dir);
   test_bare_name(dir);
   test_float_coordinates(dir);
   test_many_blocks(dir);

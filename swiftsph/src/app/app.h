@@ -15,6 +15,8 @@ struct app_options {
   const char *param_file;  /* NULL: none */
   const char *scene;       /* NULL: initial conditions from a file */
   int hydro;               /* --hydro */
+  int self_gravity;        /* --self-gravity */
+  long long force_checks;  /* --gravity-force-checks N (0: none) */
   int threads;             /* -t */
   long long max_steps;     /* -n: stop after this many steps (-1: none) */
   int task_dumps;          /* -y */
@@ -28,6 +30,9 @@ struct app_run {
   struct unit_system units;
   char run_name[256];
   char snapshot_dir[512];
+  /* the scene's or IC file's dark matter until gravity's set-up takes it */
+  struct gpart *dark_matter;
+  size_t dark_matter_count;
 };
 
 /* The table of every parameter (parameter_table.c). */
@@ -42,6 +47,15 @@ void app_read_units(const struct params *p, struct unit_system *u);
  * below SPH:h_max, SPH:viscosity_alpha_min above _max). */
 int app_hydro_props(const struct params *p, const struct unit_system *u,
                     struct hydro_props *hp, struct sph_error *e);
+
+/* Fills *gp from the validated Gravity:* parameters and
+ * PhysicalConstants:G, for a periodic or open box of size box.  Returns
+ * 0, or -1 with e naming the key when the mesh cannot serve the box (odd,
+ * or too coarse for the tree's cut-off r_cut_max r_s to stay within half
+ * the box) or r_cut_min is not below r_cut_max. */
+int app_gravity_props(const struct params *p, const struct unit_system *u,
+                      int periodic, const double box[3],
+                      struct gravity_props *gp, struct sph_error *e);
 
 /* Reads the layers of parameters (scene defaults, file, -P) and validates
  * them. */

@@ -23,7 +23,10 @@ static void usage(FILE *out) {
           "Usage: swiftsph [options] [PARAMS.yml]\n\n"
           "  --scene NAME          built-in initial conditions: %s\n"
           "  --hydro               run hydrodynamics (scenes enable it)\n"
-          "  --self-gravity        self-gravity (not available yet)\n"
+          "  --self-gravity        run self-gravity (scenes enable it)\n"
+          "  --gravity-force-checks N\n"
+          "                        exact forces of every N-th particle by ID\n"
+          "                        on steps where all are active\n"
           "  -t, --threads N       worker threads (default: all cores)\n"
           "  -n, --steps N         stop after N steps\n"
           "  -P, --param S:k:v     set parameter S:k to v (repeatable)\n"
@@ -53,7 +56,7 @@ static void print_help(void) {
   params_destroy(p);
 }
 
-enum { OPT_SCENE = 256, OPT_HYDRO, OPT_GRAVITY, OPT_VERSION };
+enum { OPT_SCENE = 256, OPT_HYDRO, OPT_GRAVITY, OPT_FORCE_CHECKS, OPT_VERSION };
 
 /* Returns 0 to run, 1 to exit successfully (help, version), -1 on error. */
 static int parse_args(int argc, char **argv, struct app_options *o) {
@@ -61,6 +64,7 @@ static int parse_args(int argc, char **argv, struct app_options *o) {
       {"scene", required_argument, NULL, OPT_SCENE},
       {"hydro", no_argument, NULL, OPT_HYDRO},
       {"self-gravity", no_argument, NULL, OPT_GRAVITY},
+      {"gravity-force-checks", required_argument, NULL, OPT_FORCE_CHECKS},
       {"threads", required_argument, NULL, 't'},
       {"steps", required_argument, NULL, 'n'},
       {"param", required_argument, NULL, 'P'},
@@ -74,10 +78,11 @@ static int parse_args(int argc, char **argv, struct app_options *o) {
     switch (c) {
       case OPT_SCENE: o->scene = optarg; break;
       case OPT_HYDRO: o->hydro = 1; break;
-      case OPT_GRAVITY:
-        fprintf(stderr, "swiftsph: --self-gravity: gravity is not available "
-                        "in this version\n");
-        return -1;
+      case OPT_GRAVITY: o->self_gravity = 1; break;
+      case OPT_FORCE_CHECKS:
+        if (parse_int("--gravity-force-checks", optarg, 1, &v)) return -1;
+        o->force_checks = v;
+        break;
       case 't':
         if (parse_int("--threads", optarg, 1, &v)) return -1;
         o->threads = (int)v;
@@ -116,8 +121,9 @@ static int parse_args(int argc, char **argv, struct app_options *o) {
 int main(int argc, char **argv) {
   const char **overrides = calloc(argc, sizeof *overrides);
   long cores = sysconf(_SC_NPROCESSORS_ONLN);
-  struct app_options o = {NULL, NULL, 0, cores > 0 ? (int)cores : 1, -1, 0,
-                          overrides, 0};
+  struct app_options o = {.threads = cores > 0 ? (int)cores : 1,
+                          .max_steps = -1,
+                          .overrides = overrides};
   struct app_run run;
   memset(&run, 0, sizeof run);
   struct sph_error e = {{0}};

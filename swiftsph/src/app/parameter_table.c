@@ -46,6 +46,8 @@ static const struct param_spec table[] = {
      "time of the first snapshot"},
     {"Snapshots:delta_time", PARAM_DOUBLE, NULL, NON_NEGATIVE, NULL,
      "time between snapshots (0: only the first and the last)"},
+    {"Snapshots:accelerations", PARAM_BOOL, "0", 0, 1, NULL,
+     "also write each particle's total acceleration (Accelerations)"},
     {"Statistics:delta_time", PARAM_DOUBLE, NULL, NON_NEGATIVE, NULL,
      "time between lines of statistics.txt (0: only the first)"},
 
@@ -109,6 +111,35 @@ static const struct param_spec table[] = {
     {"SPH:diffusion_alpha", PARAM_DOUBLE, "0.1", NON_NEGATIVE, NULL,
      "artificial conduction (Price 2008); 0 switches it off"},
 
+    /* Gravity: SWIFT's section and names.  Newton's constant comes from
+     * the internal units unless PhysicalConstants:G sets it (the gravity
+     * scenes use G = 1).  MAC, theta_cr and epsilon_fmm default to the
+     * values docs/results/gravity.md measures; SWIFT's defaults for the
+     * mesh (a_smooth 1.25, r_cut_max 4.5, r_cut_min 0.1). */
+    {"PhysicalConstants:G", PARAM_DOUBLE, "0", NON_NEGATIVE, NULL,
+     "Newton's constant in internal units (0: from the unit system)"},
+    {"Gravity:eta", PARAM_DOUBLE, "0.025", 1e-6, 10, NULL,
+     "time step dt = sqrt(2 eta epsilon / |a|)"},
+    {"Gravity:MAC", PARAM_STRING, "geometric", ANY, "adaptive|geometric",
+     "multipole acceptance: adaptive (Dehnen 2014) or geometric (theta_cr); "
+     "the first step is always geometric"},
+    {"Gravity:theta_cr", PARAM_DOUBLE, "0.5", 1e-3, 0.999, NULL,
+     "opening angle of the geometric criterion"},
+    {"Gravity:epsilon_fmm", PARAM_DOUBLE, "0.001", 1e-12, 1, NULL,
+     "relative force accuracy of the adaptive criterion"},
+    {"Gravity:max_physical_DM_softening", PARAM_DOUBLE, "0", NON_NEGATIVE,
+     NULL, "Plummer-equivalent softening of dark matter [internal units]"},
+    {"Gravity:max_physical_baryon_softening", PARAM_DOUBLE, "0", NON_NEGATIVE,
+     NULL, "Plummer-equivalent softening of gas [internal units]"},
+    {"Gravity:mesh_side_length", PARAM_INT, "64", 2, 4096, NULL,
+     "cells of the periodic box's PM mesh per side (even)"},
+    {"Gravity:a_smooth", PARAM_DOUBLE, "1.25", 0.1, 10, NULL,
+     "split scale r_s in mesh cells"},
+    {"Gravity:r_cut_max", PARAM_DOUBLE, "4.5", 0.5, 20, NULL,
+     "tree forces stop beyond r_cut_max r_s"},
+    {"Gravity:r_cut_min", PARAM_DOUBLE, "0.1", 0, 20, NULL,
+     "tree forces are not truncated below r_cut_min r_s"},
+
     {"InitialConditions:file_name", PARAM_STRING, "", ANY, NULL,
      "SWIFT/Gadget HDF5 initial conditions (not with --scene)"},
     {"InitialConditions:periodic", PARAM_BOOL, NULL, 0, 1, NULL,
@@ -158,6 +189,16 @@ static const struct param_spec table[] = {
      "sedov: particles nearest the centre that share the energy"},
     {"Scene:bulk_velocity", PARAM_DOUBLE, "0", ANY, NULL,
      "square: x velocity of all the gas"},
+    /* The clustered box (scenes/gravity_scenes.h): half the mass in 16
+     * clumps as dense as Plummer spheres of radius 0.02 (a decade of
+     * masses), ~1000 particles each at n = 32. */
+    {"Scene:clumps", PARAM_INT, "16", 1, 1 << 20, NULL,
+     "clustered-box: number of Plummer clumps"},
+    {"Scene:clump_mass_fraction", PARAM_DOUBLE, "0.5", 0.01, 0.9, NULL,
+     "clustered-box: fraction of the mass in the clumps"},
+    {"Scene:clump_radius", PARAM_DOUBLE, "0.02", POSITIVE, NULL,
+     "clustered-box: Plummer radius of a clump of the mean clump mass "
+     "(others scale as mass^(1/3)) [box sides]"},
 };
 
 const struct param_spec *app_parameter_table(int *count) {

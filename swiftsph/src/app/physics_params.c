@@ -1,6 +1,7 @@
-/* physics_params.c - the internal units and the hydrodynamics constants
- * from validated parameters (InternalUnitSystem:*, SPH:*, the time-step
- * limiter's TimeIntegration:* keys). */
+/* physics_params.c - the internal units, the hydrodynamics constants and
+ * the gravity solver's from validated parameters (InternalUnitSystem:*,
+ * SPH:*, the time-step limiter's TimeIntegration:* keys, Gravity:*,
+ * PhysicalConstants:G). */
 #include <math.h>
 #include <string.h>
 
@@ -65,5 +66,51 @@ int app_hydro_props(const struct params *p, const struct unit_system *u,
   hp->limiter = params_bool(p, "TimeIntegration:limiter");
   hp->limiter_max_bin_difference =
       (int)params_int(p, "TimeIntegration:max_bin_difference");
+  return 0;
+}
+
+/* Newton's constant in the internal units: PhysicalConstants:G when given
+ * (> 0), else the CODATA 2018 value converted from cgs. */
+static double newton_constant(const struct params *p, const struct unit_system *u) {
+  const double G_cgs = 6.67430e-8; /* cm^3 g^-1 s^-2 */
+  double G = params_double(p, "PhysicalConstants:G");
+  if (G > 0) return G;
+  return G_cgs * u->mass_cgs * u->time_cgs * u->time_cgs /
+         (u->length_cgs * u->length_cgs * u->length_cgs);
+}
+
+int app_gravity_props(const struct params *p, const struct unit_system *u,
+                      int periodic, const double box[3],
+                      struct gravity_props *gp, struct sph_error *e) {
+  gp->G = newton_constant(p, u);
+  gp->eta = params_double(p, "Gravity:eta");
+  gp->mac = strcmp(params_string(p, "Gravity:MAC"), "adaptive") == 0
+                ? GRAVITY_MAC_ADAPTIVE
+                : GRAVITY_MAC_GEOMETRIC;
+  gp->theta_cr = params_double(p, "Gravity:theta_cr");
+  gp->epsilon_fmm = params_double(p, "Gravity:epsilon_fmm");
+  gp->epsilon_dm = params_double(p, "Gravity:max_physical_DM_softening");
+  gp->epsilon_baryon = params_double(p, "Gravity:max_physical_baryon_softening");
+  gp->periodic = periodic;
+  gp->mesh_side_length = (int)params_int(p, "Gravity:mesh_side_length");
+  gp->a_smooth = params_double(p, "Gravity:a_smooth");
+  gp->r_cut_max = params_double(p, "Gravity:r_cut_max");
+  gp->r_cut_min = params_double(p, "Gravity:r_cut_min");
+  gp->r_s = periodic ? gp->a_smooth * box[0] / gp->mesh_side_length : 0;
+  if (!periodic) return 0;
+  if (gp->mesh_side_length % 2)
+    return sph_fail(e, "Gravity:mesh_side_length: %d must be even",
+                    gp->mesh_side_length);
+  /* the tree's reach r_cut_max r_s must stay within half the box, so that
+   * it sees one periodic image of each cell */
+  if (gp->mesh_side_length < 2 * gp->a_smooth * gp->r_cut_max)
+    return sph_fail(e, "Gravity:mesh_side_length: %d is too small: the "
+                       "tree's reach Gravity:r_cut_max x r_s = %g x %g "
+                       "exceeds half the box (%g); use at least %d",
+                    gp->mesh_side_length, gp->r_cut_max, gp->r_s, 0.5 * box[0],
+                    2 * (int)ceil(gp->a_smooth * gp->r_cut_max));
+  if (gp->r_cut_min >= gp->r_cut_max)
+    return sph_fail(e, "Gravity:r_cut_min: %g must be below Gravity:r_cut_max "
+                       "(%g)", gp->r_cut_min, gp->r_cut_max);
   return 0;
 }

@@ -14,6 +14,8 @@
 
 #include "app/app.h"
 #include "engine/outputs.h"
+#include "gravity/ewald.h"
+#include "gravity/pm_mesh.h"
 #include "io/ic_read.h"
 #include "scenes/scenes.h"
 
@@ -34,19 +36,118 @@ int app_load_parameters(const struct app_options *o, struct app_run *run,
   return params_validate(run->params, e);
 }
 
+/* With gravity: the gparts, one per gas particle (in the parts' order,
+ * linked both ways) and then the dark matter, each with its softening;
+ * takes dm (n_dm of them, may be NULL), which it frees. */
+static int make_gparts(struct engine *en, struct gpart *dm, size_t n_dm,
+                       struct sph_error *e) {
+  struct space *s = &en->space;
+  s->nr_gparts = s->nr_parts + n_dm;
+  s->gparts = calloc(s->nr_gparts ? s->nr_gparts : 1, sizeof *s->gparts);
+  if (!s->gparts) {
+    free(dm);
+    return sph_fail(e, "out of memory for %zu gravity particles", s->nr_gparts);
+  }
+  for (size_t i = 0; i < s->nr_parts; i++) {
+    const struct part *p = &s->parts[i];
+    struct gpart *g = &s->gparts[i];
+    memcpy(g->x, p->x, sizeof g->x);
+    memcpy(g->v_full, p->v, sizeof g->v_full);
+    g->mass = p->mass;
+    g->epsilon = (float)en->grav.epsilon_baryon;
+    g->id = p->id;
+    g->part = (long long)i;
+    g->type = GPART_GAS;
+    s->xparts[i].gpart = (long long)i;
+  }
+  for (size_t i = 0; i < n_dm; i++) {
+    struct gpart *g = &s->gparts[s->nr_parts + i];
+    *g = dm[i];
+    g->epsilon = (float)en->grav.epsilon_dm;
+    g->part = -1;
+    g->type = GPART_DARK_MATTER;
+  }
+  free(dm);
+  return 0;
+}
+
 /* Moves scene particles into the space. */
 static int particles_from_scene(const struct app_options *o, struct app_run *run,
                                 struct sph_error *e) {
   const struct scene *sc = scene_find(o->scene, e);
-  struct scene_particles sp = {{0, 0, 0}, 0, 0, NULL};
+  struct scene_particles sp = {{0, 0, 0}, 0, 0, NULL, 0, NULL};
   if (!sc || sc->build(run->params, &sp, e)) {
     free(sp.parts);
+    free(sp.gparts);
     return -1;
   }
   struct space *s = &run->engine.space;
   s->parts = sp.parts;
   s->nr_parts = sp.count;
   memcpy(s->dim, sp.box, sizeof s->dim);
+  if (!run->engine.with_gravity && sp.gcount) {
+    free(sp.gparts);
+    return sph_fail(e, "--scene %s: has dark matter but gravity is off",
+                    o->scene);
+  }
+  run->dark_matter = sp.gparts;
+  run->dark_matter_count = sp.gcount;
+  return 0;
+}
+
+/* The gas of an IC file, with a first h from the mean density where the
+ * file has none. */
+static int gas_from_file(struct app_run *run, const char *path,
+                         const struct ic_particles *ic, struct sph_error *e) {
+  struct space *s = &run->engine.space;
+  if (ic->count == 0) return 0;
+  if (!run->engine.with_hydro)
+    return sph_fail(e, "%s: has %lld gas particles (PartType0): run with "
+                       "--hydro", path, ic->count);
+  s->parts = calloc(ic->count, sizeof *s->parts);
+  if (!s->parts)
+    return sph_fail(e, "%s: out of memory for %lld particles", path, ic->count);
+  s->nr_parts = (size_t)ic->count;
+  /* without smoothing lengths: a first guess from the mean density */
+  double volume = ic->box[0] * ic->box[1] * ic->box[2];
+  float h_guess = (float)(run->engine.hydro.eta * cbrt(volume / (double)ic->count));
+  for (long long i = 0; i < ic->count; i++) {
+    struct part *p = &s->parts[i];
+    for (int d = 0; d < 3; d++) {
+      p->x[d] = ic->positions[3 * i + d];
+      p->v[d] = ic->velocities[3 * i + d];
+    }
+    p->mass = ic->masses[i];
+    p->u = ic->internal_energies[i];
+    /* h = 0 in an IC file means "unknown", as a missing dataset does */
+    float h = ic->has_smoothing_lengths ? ic->smoothing_lengths[i] : 0.f;
+    p->h = h > 0 ? h : h_guess;
+    p->id = ic->ids[i];
+  }
+  return 0;
+}
+
+/* The dark matter of an IC file, for gravity's set-up (make_gparts). */
+static int dark_matter_from_file(struct app_run *run, const char *path,
+                                 const struct ic_dark_matter *dm,
+                                 struct sph_error *e) {
+  if (dm->count == 0) return 0;
+  if (!run->engine.with_gravity)
+    return sph_fail(e, "%s: has %lld dark-matter particles (PartType1): run "
+                       "with --self-gravity", path, dm->count);
+  struct gpart *g = calloc(dm->count, sizeof *g);
+  if (!g)
+    return sph_fail(e, "%s: out of memory for %lld particles", path, dm->count);
+  for (long long i = 0; i < dm->count; i++) {
+    for (int d = 0; d < 3; d++) {
+      g[i].x[d] = dm->positions[3 * i + d];
+      g[i].v_full[d] = dm->velocities[3 * i + d];
+    }
+    g[i].mass = dm->masses[i];
+    g[i].id = dm->ids[i];
+  }
+  run->dark_matter = g;
+  run->dark_matter_count = (size_t)dm->count;
   return 0;
 }
 
@@ -58,32 +159,11 @@ static int particles_from_file(struct app_run *run, struct sph_error *e) {
   struct ic_particles ic;
   int periodic = params_bool(run->params, "InitialConditions:periodic");
   if (ic_read(path, periodic, &run->units, &ic, e)) return -1;
-  struct space *s = &run->engine.space;
-  s->parts = calloc(ic.count ? ic.count : 1, sizeof *s->parts);
-  if (!s->parts) {
-    ic_free(&ic);
-    return sph_fail(e, "%s: out of memory for %lld particles", path, ic.count);
-  }
-  s->nr_parts = (size_t)ic.count;
-  memcpy(s->dim, ic.box, sizeof s->dim);
-  /* without smoothing lengths: a first guess from the mean density */
-  double volume = ic.box[0] * ic.box[1] * ic.box[2];
-  float h_guess = (float)(run->engine.hydro.eta * cbrt(volume / (double)ic.count));
-  for (long long i = 0; i < ic.count; i++) {
-    struct part *p = &s->parts[i];
-    for (int d = 0; d < 3; d++) {
-      p->x[d] = ic.positions[3 * i + d];
-      p->v[d] = ic.velocities[3 * i + d];
-    }
-    p->mass = ic.masses[i];
-    p->u = ic.internal_energies[i];
-    /* h = 0 in an IC file means "unknown", as a missing dataset does */
-    float h = ic.has_smoothing_lengths ? ic.smoothing_lengths[i] : 0.f;
-    p->h = h > 0 ? h : h_guess;
-    p->id = ic.ids[i];
-  }
+  memcpy(run->engine.space.dim, ic.box, sizeof run->engine.space.dim);
+  int rc = gas_from_file(run, path, &ic, e) ||
+           dark_matter_from_file(run, path, &ic.dark_matter, e);
   ic_free(&ic);
-  return 0;
+  return rc ? -1 : 0;
 }
 
 static int make_dir(const char *path, struct sph_error *e) {
@@ -129,6 +209,54 @@ static int time_from_params(struct app_run *run, struct sph_error *e) {
   return 0;
 }
 
+/* The physics of the run: what the scene needs, or --hydro and
+ * --self-gravity for an IC file; a scene's physics cannot be switched
+ * off, and a module nobody asked for is not built at all. */
+static int choose_physics(const struct app_options *o, struct engine *en,
+                          struct sph_error *e) {
+  const struct scene *sc = o->scene ? scene_find(o->scene, e) : NULL;
+  if (o->scene && !sc) return -1;
+  en->with_hydro = o->hydro || (sc && sc->hydro);
+  en->with_gravity = o->self_gravity || (sc && sc->gravity);
+  if (!en->with_hydro && !en->with_gravity)
+    return sph_fail(e, "no physics enabled: run with --hydro and/or "
+                       "--self-gravity (or --scene)");
+  if (o->force_checks > 0 && !en->with_gravity)
+    return sph_fail(e, "--gravity-force-checks: gravity is off");
+  return 0;
+}
+
+/* Gravity's constants, its particles (softenings checked), the periodic
+ * box's mesh and, for the force checks, the Ewald table. */
+static int gravity_setup(const struct app_options *o, struct app_run *run,
+                         struct sph_error *e) {
+  struct engine *en = &run->engine;
+  struct space *s = &en->space;
+  if (app_gravity_props(run->params, &run->units, s->periodic, s->dim,
+                        &en->grav, e))
+    return -1;
+  if (s->nr_parts && !(en->grav.epsilon_baryon > 0))
+    return sph_fail(e, "Gravity:max_physical_baryon_softening: %g must be > 0 "
+                       "for a run with gas and gravity",
+                    en->grav.epsilon_baryon);
+  if (run->dark_matter_count && !(en->grav.epsilon_dm > 0))
+    return sph_fail(e, "Gravity:max_physical_DM_softening: %g must be > 0 "
+                       "for a run with dark matter",
+                    en->grav.epsilon_dm);
+  struct gpart *dm = run->dark_matter;
+  run->dark_matter = NULL;
+  if (make_gparts(en, dm, run->dark_matter_count, e)) return -1;
+  en->force_checks_every = o->force_checks;
+  if (!s->periodic) return 0;
+  if (pm_mesh_create(&en->mesh, en->grav.mesh_side_length, s->dim,
+                     en->grav.r_s, en->grav.G, en->nr_threads, e))
+    return -1;
+  if (o->force_checks > 0 && ewald_table_create(EWALD_DEFAULT_INTERVALS, en->nr_threads,
+                                              &en->ewald, e))
+    return -1;
+  return 0;
+}
+
 int app_setup(const struct app_options *o, struct app_run *run,
               struct sph_error *e) {
   struct engine *en = &run->engine;
@@ -140,9 +268,7 @@ int app_setup(const struct app_options *o, struct app_run *run,
   if (units_check(&run->units, "InternalUnitSystem", e)) return -1;
   if (app_hydro_props(p, &run->units, &en->hydro, e) || time_from_params(run, e))
     return -1;
-  en->with_hydro = o->hydro || o->scene != NULL;
-  if (!en->with_hydro)
-    return sph_fail(e, "no physics enabled: run with --hydro (or --scene)");
+  if (choose_physics(o, en, e)) return -1;
   en->nr_threads = o->threads;
   struct space *s = &en->space;
   s->periodic = params_bool(p, "InitialConditions:periodic");
@@ -155,8 +281,10 @@ int app_setup(const struct app_options *o, struct app_run *run,
                     o->scene);
   if (o->scene ? particles_from_scene(o, run, e) : particles_from_file(run, e))
     return -1;
-  s->xparts = calloc(s->nr_parts ? s->nr_parts : 1, sizeof *s->xparts);
-  if (!s->xparts) return sph_fail(e, "out of memory for the particles");
+  s->xparts = s->nr_parts ? calloc(s->nr_parts, sizeof *s->xparts) : NULL;
+  if (s->nr_parts && !s->xparts)
+    return sph_fail(e, "out of memory for the particles");
+  if (en->with_gravity && gravity_setup(o, run, e)) return -1;
   if (outputs_from_params(o, run, e)) return -1;
   en->run_info = run;
   en->write_snapshot = app_write_snapshot;
@@ -168,9 +296,10 @@ int app_setup(const struct app_options *o, struct app_run *run,
 int app_run_steps(const struct app_options *o, struct app_run *run,
                   struct sph_error *e) {
   struct engine *en = &run->engine;
-  printf("[swiftsph] %zu particles, %d top-level cells (%d x %d x %d), %d "
-         "cells, %d threads\n",
-         en->space.nr_parts, en->space.nr_top, en->space.cdim[0],
+  printf("[swiftsph] %zu gas particles, %zu gravity particles, %d top-level "
+         "cells (%d x %d x %d), %d cells, %d threads\n",
+         en->space.nr_parts, en->space.nr_gparts, en->space.nr_top,
+         en->space.cdim[0],
          en->space.cdim[1], en->space.cdim[2], en->space.nr_cells,
          en->nr_threads);
   int rc;
@@ -192,5 +321,7 @@ void app_free(struct app_run *run) {
   engine_free(&run->engine);
   free(run->engine.space.parts);
   free(run->engine.space.xparts);
+  free(run->engine.space.gparts);
+  free(run->dark_matter);
   params_destroy(run->params);
 }

@@ -12,35 +12,15 @@
 #include <string.h>
 
 #include "engine/outputs.h"
+#include "engine/physics_module.h"
 #include "engine/runner.h"
-#include "hydro/hydro.h"
-
-void engine_drift_top(struct engine *e, struct cell *T, integertime_t ti) {
-  const double dt = (double)(ti - T->ti_drift) * e->tl.time_base;
-  T->ti_drift = ti;
-  if (dt == 0) return;
-  float sort2_max = 0, rebuild2_max = 0;
-  for (int i = 0; i < T->count; i++) {
-    hydro_drift(&e->hydro, &T->parts[i], &T->xparts[i], dt);
-    const float *s = T->xparts[i].x_diff_sort, *r = T->xparts[i].x_diff_rebuild;
-    const float s2 = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
-    const float r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-    sort2_max = s2 > sort2_max ? s2 : sort2_max;
-    rebuild2_max = r2 > rebuild2_max ? r2 : rebuild2_max;
-  }
-  T->dx_max_sort = sqrtf(sort2_max);
-  T->dx_max = sqrtf(rebuild2_max);
-  cell_update_h_max(T);
-}
-
-void engine_drift_all(struct engine *e, integertime_t ti) {
-  for (int i = 0; i < e->space.nr_top; i++)
-    engine_drift_top(e, &e->space.top[i], ti);
-}
+#include "gravity/ewald.h"
+#include "gravity/pm_mesh.h"
 
 /* New cells after a rebuild: their times come from the particles. */
 static int rebuild(struct engine *e, struct sph_error *err) {
   engine_drift_all(e, e->ti_current);
+  modules_release_cells(e);
   if (space_rebuild(&e->space, err)) return -1;
   for (int i = 0; i < e->space.nr_top; i++) {
     e->space.top[i].ti_drift = e->ti_current;
@@ -49,7 +29,8 @@ static int rebuild(struct engine *e, struct sph_error *err) {
   if (step_graph_prepare_cells(e, err)) return -1;
   int largest = 0;
   for (int i = 0; i < e->space.nr_top; i++)
-    if (e->space.top[i].count > largest) largest = e->space.top[i].count;
+    if (e->space.top[i].hydro.count > largest)
+      largest = e->space.top[i].hydro.count;
   for (int t = 0; t < e->nr_threads; t++)
     if (particle_cache_reserve(&e->caches[t], largest))
       return sph_fail(err, "out of memory for the particle caches");
@@ -75,6 +56,14 @@ int engine_init(struct engine *e, struct sph_error *err) {
     p->u_dt = 0;
     xp->u_full = p->u;
     xp->ti_kick = 0;
+    if (!e->with_gravity) xp->gpart = -1;
+  }
+  for (size_t i = 0; i < s->nr_gparts; i++) {
+    struct gpart *g = &s->gparts[i];
+    g->ti_begin = g->ti_end = g->ti_kick = 0;
+    g->time_bin = 0;
+    g->potential = g->a_grav_prev = 0;
+    for (int k = 0; k < 3; k++) g->a_grav[k] = g->x_diff_rebuild[k] = 0;
   }
   e->ti_current = 0;
   e->step = 0;
@@ -102,6 +91,7 @@ int engine_step(struct engine *e, struct sph_error *err) {
   for (int i = 0; i < e->space.nr_top; i++)
     e->dx_max_at_start = fmaxf(e->dx_max_at_start, e->space.top[i].dx_max);
   atomic_store(&e->updates, 0);
+  atomic_store(&e->g_updates, 0);
   atomic_store(&e->bin_min, 127);
   atomic_store(&e->bin_max, 0);
   atomic_store(&e->dt_too_small, 0);
@@ -113,6 +103,7 @@ int engine_step(struct engine *e, struct sph_error *err) {
                     qsched_strerror(rc));
   double wall_ms = 1e3 * (outputs_wall_clock() - t0);
   step_graph_record_costs(e);
+  if (modules_after_run(e, err)) return -1;
   if (atomic_load(&e->dt_too_small))
     return sph_fail(err,
                     "step %lld at t=%g: a particle's time step %g fell below "
@@ -131,6 +122,12 @@ int engine_step(struct engine *e, struct sph_error *err) {
 }
 
 void engine_free(struct engine *e) {
+  modules_release_cells(e);
+  task_costs_free(&e->costs);
+  if (e->mesh) pm_mesh_free(e->mesh);
+  e->mesh = NULL;
+  if (e->ewald) ewald_table_free(e->ewald);
+  e->ewald = NULL;
   if (e->sched) qsched_destroy(e->sched);
   e->sched = NULL;
   step_graph_free(&e->graph);

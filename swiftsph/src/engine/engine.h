@@ -12,11 +12,13 @@
 #include <stdio.h>
 
 #include "error.h"
+#include "gravity/gravity_props.h"
 #include "hydro/ghost.h"
 #include "hydro/hydro_props.h"
 #include "space/interact.h"
 #include "space/space.h"
 #include "engine/step_graph.h"
+#include "engine/task_costs.h"
 #include "timeline/timeline.h"
 
 struct engine_outputs {
@@ -31,12 +33,16 @@ struct engine_outputs {
 struct engine {
   struct space space;
   struct hydro_props hydro;
+  struct gravity_props grav;
+  struct pm_mesh *mesh;     /* periodic self-gravity's long range, or NULL */
   struct timeline tl;
-  int with_hydro;
+  int with_hydro, with_gravity; /* the physics of the run: a module that is
+                                   off has no tasks, fields or memory */
   double dt_min, dt_max;
   int nr_threads;
   struct qsched *sched;
   struct step_graph graph;
+  struct task_costs costs;  /* measured task times, for the priorities */
   struct particle_cache *caches; /* one per thread */
 
   integertime_t ti_current;
@@ -44,7 +50,8 @@ struct engine {
   int cells_stale;          /* rebuild the cells before the next step */
 
   /* Filled by tasks during a step (atomics: several threads add). */
-  atomic_llong updates;
+  atomic_llong updates;     /* gas particles updated */
+  atomic_llong g_updates;   /* gparts updated */
   atomic_int bin_min, bin_max; /* new time bins of the updated particles */
   atomic_int dt_too_small;  /* a particle's step fell below dt_min */
   struct ghost_stats ghost; /* summed under ghost_lock */
@@ -53,6 +60,10 @@ struct engine {
                                cells' values while ghosts read this) */
   atomic_flag ghost_lock;
   double dt_bad;            /* the offending step, for the message */
+
+  /* Gravity's force checks (--gravity-force-checks N: 0 for none) */
+  long long force_checks_every;
+  struct ewald_table *ewald; /* periodic boxes' exact forces, or NULL */
 
   /* Outputs */
   struct engine_outputs out;
@@ -66,8 +77,9 @@ struct engine {
                         struct sph_error *err);
 };
 
-/* Prepares the first step: builds the cells.  Particles must
- * be in e->space with x, v, m, u, h and ids set. */
+/* Prepares the first step: builds the cells.  Particles must be in
+ * e->space with x, v, m, u, h and ids set, and with gravity every gpart's
+ * x, v_full, mass, epsilon, id, type and links. */
 int engine_init(struct engine *e, struct sph_error *err);
 
 /* Runs one step; returns 1 while the run goes on, 0 at the end, -1 on error

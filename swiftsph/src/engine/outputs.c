@@ -42,7 +42,7 @@ int outputs_open(struct engine *e, struct sph_error *err) {
   e->statistics = open_in(e, "statistics.txt", err);
   if (!e->statistics) return -1;
   fprintf(e->statistics,
-          "# (0) Step\n# (1) Time\n# (2) a\n# (3) z\n# (4) Gas mass\n"
+          "# (0) Step\n# (1) Time\n# (2) a\n# (3) z\n# (4) Mass\n"
           "# (5) Kin. Energy\n# (6) Int. Energy\n# (7) Pot. energy\n"
           "# (8) Total energy\n# (9) Gas Entropy\n# (10-12) CoM x, y, z\n"
           "# (13-15) Mom. x, y, z\n# (16-18) Ang. mom. x, y, z\n");
@@ -55,25 +55,46 @@ void outputs_close(struct engine *e) {
   e->timesteps = e->statistics = NULL;
 }
 
+static void add_motion(struct conserved *c, double m, const double x[3],
+                       const double v[3]) {
+  c->mass += m;
+  c->kinetic += 0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  for (int k = 0; k < 3; k++) {
+    c->com[k] += m * x[k];
+    c->momentum[k] += m * v[k];
+  }
+  c->angular_momentum[0] += m * (x[1] * v[2] - x[2] * v[1]);
+  c->angular_momentum[1] += m * (x[2] * v[0] - x[0] * v[2]);
+  c->angular_momentum[2] += m * (x[0] * v[1] - x[1] * v[0]);
+}
+
+/* Dark matter's velocity at the time its top cell was drifted to: v_full
+ * is at the kick time, half a step away. */
+static void add_dark_matter(const struct engine *e, const struct cell *T,
+                            struct conserved *c) {
+  for (int i = 0; i < T->grav.count; i++) {
+    const struct gpart *g = &T->grav.parts[i];
+    c->potential += 0.5 * g->mass * g->potential;
+    if (g->type != GPART_DARK_MATTER) continue;
+    const double dt = (double)(T->ti_drift - g->ti_kick) * e->tl.time_base;
+    double v[3];
+    for (int k = 0; k < 3; k++) v[k] = g->v_full[k] + g->a_grav[k] * dt;
+    add_motion(c, g->mass, g->x, v);
+  }
+}
+
 void outputs_conserved(const struct engine *e, struct conserved *c) {
   memset(c, 0, sizeof *c);
   const struct space *s = &e->space;
   const double gm1 = e->hydro.gamma - 1;
   for (size_t i = 0; i < s->nr_parts; i++) {
     const struct part *p = &s->parts[i];
-    const double m = p->mass, v[3] = {p->v[0], p->v[1], p->v[2]};
-    c->mass += m;
-    c->kinetic += 0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    c->internal += m * p->u;
-    if (p->rho > 0) c->entropy += m * gm1 * p->u / pow(p->rho, gm1);
-    for (int k = 0; k < 3; k++) {
-      c->com[k] += m * p->x[k];
-      c->momentum[k] += m * v[k];
-    }
-    c->angular_momentum[0] += m * (p->x[1] * v[2] - p->x[2] * v[1]);
-    c->angular_momentum[1] += m * (p->x[2] * v[0] - p->x[0] * v[2]);
-    c->angular_momentum[2] += m * (p->x[0] * v[1] - p->x[1] * v[0]);
+    const double v[3] = {p->v[0], p->v[1], p->v[2]};
+    add_motion(c, p->mass, p->x, v);
+    c->internal += p->mass * p->u;
+    if (p->rho > 0) c->entropy += p->mass * gm1 * p->u / pow(p->rho, gm1);
   }
+  for (int t = 0; t < s->nr_top; t++) add_dark_matter(e, &s->top[t], c);
   if (c->mass > 0)
     for (int k = 0; k < 3; k++) c->com[k] /= c->mass;
 }
@@ -85,8 +106,8 @@ static void write_statistics(struct engine *e, double time) {
           "%8lld %14.7e %12.7f %12.7f %14.7e %14.7e %14.7e %14.7e %14.7e "
           "%14.7e %14.7e %14.7e %14.7e %14.7e %14.7e %14.7e %14.7e %14.7e "
           "%14.7e\n",
-          e->step, time, 1.0, 0.0, c.mass, c.kinetic, c.internal, 0.0,
-          c.kinetic + c.internal, c.entropy, c.com[0], c.com[1], c.com[2],
+          e->step, time, 1.0, 0.0, c.mass, c.kinetic, c.internal, c.potential,
+          c.kinetic + c.internal + c.potential, c.entropy, c.com[0], c.com[1], c.com[2],
           c.momentum[0], c.momentum[1], c.momentum[2], c.angular_momentum[0],
           c.angular_momentum[1], c.angular_momentum[2]);
   fflush(e->statistics);
@@ -100,11 +121,12 @@ static void step_line(struct engine *e, integertime_t next, double wall_ms) {
                   ? (double)(next - e->ti_current) * e->tl.time_base
                   : 0.0; /* the last step: nothing follows */
   long long updates = atomic_load(&e->updates);
-  const char *fmt = "  %6lld %14e %12.7f %12.7f %14e %4d %4d %12lld %12d %12d %21.3f %6d\n";
-  printf(fmt, e->step, t, 1.0, 0.0, dt, lo, hi, updates, 0, 0, wall_ms,
+  const char *fmt = "  %6lld %14e %12.7f %12.7f %14e %4d %4d %12lld %12lld %12d %21.3f %6d\n";
+  long long g_updates = atomic_load(&e->g_updates);
+  printf(fmt, e->step, t, 1.0, 0.0, dt, lo, hi, updates, g_updates, 0, wall_ms,
          e->cells_stale);
-  fprintf(e->timesteps, fmt, e->step, t, 1.0, 0.0, dt, lo, hi, updates, 0, 0,
-          wall_ms, e->cells_stale);
+  fprintf(e->timesteps, fmt, e->step, t, 1.0, 0.0, dt, lo, hi, updates,
+          g_updates, 0, wall_ms, e->cells_stale);
   fflush(e->timesteps);
 }
 

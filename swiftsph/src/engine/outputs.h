@@ -7,7 +7,7 @@
 #include "engine/engine.h"
 
 struct conserved {
-  double mass, kinetic, internal, entropy;
+  double mass, kinetic, internal, potential, entropy;
   double com[3], momentum[3], angular_momentum[3];
 };
 
@@ -24,7 +24,9 @@ int outputs_open(struct engine *e, struct sph_error *err);
 int outputs_after_step(struct engine *e, integertime_t next, double wall_ms,
                        struct sph_error *err);
 
-/* Totals over all particles at their predicted state. */
+/* Totals over all particles (gas and dark matter) at their predicted
+ * state; the potential energy is half the sum of m phi over the gparts,
+ * each phi from the particle's last force step. */
 void outputs_conserved(const struct engine *e, struct conserved *c);
 
 void outputs_close(struct engine *e);

@@ -101,20 +101,20 @@ static void ghost_cell(const struct hydro_props *hp, const struct space *s,
                        struct cell *top, struct cell *c, integertime_t now,
                        double time_base, float dx_max, float h_cap,
                        struct neighbour_list *l, struct ghost_stats *stats) {
-  if (!cell_is_active(c, now)) return;
-  if (c->task_leaf) {
+  if (!cell_is_active_hydro(c, now)) return;
+  if (c->hydro.task_leaf) {
     double w = fmin(c->width[0], fmin(c->width[1], c->width[2]));
     /* the pair tasks' reach: w must cover H plus both sides' drifts */
     h_cap = fminf(h_cap, (float)((w - 2 * dx_max) / hp->kernel.gamma));
   }
-  if (c->split) {
+  if (c->hydro.split) {
     for (int k = 0; k < 8; k++)
       ghost_cell(hp, s, top, c->progeny[k], now, time_base, dx_max, h_cap, l,
                  stats);
     return;
   }
-  for (int i = 0; i < c->count; i++) {
-    struct part *p = &c->parts[i];
+  for (int i = 0; i < c->hydro.count; i++) {
+    struct part *p = &c->hydro.parts[i];
     if (p->ti_end != now) continue;
     solve_h(hp, s, top, p, h_cap, l, stats);
     hydro_end_density(hp, p, (double)(now - p->ti_begin) * time_base);

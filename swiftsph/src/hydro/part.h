@@ -63,6 +63,9 @@ struct xpart {
   integertime_t ti_kick;  /* time the kicks integrated v_full/u_full to */
   float x_diff_rebuild[3];/* displacement since the last rebuild */
   float x_diff_sort[3];   /* displacement since its top cell's last sort */
+  long long gpart;        /* index of its gpart in the space's array (-1
+                             without gravity); gpart.part links back, and
+                             every rebuild repairs both */
 };
 
 #endif

@@ -1,11 +1,13 @@
 /* ic_read.c - the IC reader (see ic_read.h).
  *
  * ic_read checks that the file exists and is HDF5, reads the Header (box,
- * particle count, mass table), reads each PartType0 dataset straight into
- * the output arrays after checking its type and shape (HDF5 converts float
- * to double, int32 to int64 and so on while reading), converts to internal
- * units when the file has a Units group, and finally checks every
- * particle's values.  Any failure frees what was allocated. */
+ * particle counts per type, mass table), then for each type the file holds
+ * (gas, dark matter) reads its group's datasets straight into arrays after
+ * checking each dataset's type and shape (HDF5 converts float to double,
+ * int32 to int64 and so on while reading), converts to internal units when
+ * the file has a Units group, and checks every particle's values.  The
+ * arrays belong to the reader until everything has passed and are then
+ * handed to the caller's struct; any failure frees them. */
 #define _POSIX_C_SOURCE 200809L
 
 #include "io/ic_read.h"
@@ -22,22 +24,40 @@
 /* Room for the per-type arrays of the Header (Gadget has 6 types, SWIFT 7). */
 enum { MAX_TYPES = 16 };
 
+/* The Header's indices of the types read. */
+enum { GAS_TYPE = 0, DARK_MATTER_TYPE = 1 };
+
 /* The exponents (enum unit_base order) of the quantities read. */
 static const float LENGTH[UNIT_BASE_COUNT] = {0, 1, 0, 0, 0};
 static const float VELOCITY[UNIT_BASE_COUNT] = {0, 1, -1, 0, 0};
 static const float MASS[UNIT_BASE_COUNT] = {1, 0, 0, 0, 0};
 static const float SPECIFIC_ENERGY[UNIT_BASE_COUNT] = {0, 2, -2, 0, 0};
 
+/* One particle type of the file and the datasets every type has. */
+struct particle_type {
+  const char *group;  /* "PartType0", "PartType1" */
+  int type;           /* its index in the Header's arrays */
+  long long count;    /* from the Header; 0: the group is not read */
+  double table_mass;  /* MassTable[type], 0 when absent */
+  long long first_id; /* the ID of particle 0 when the file has no IDs */
+  double *positions;
+  float *velocities;
+  float *masses;
+  long long *ids;
+};
+
 struct ic_reader {
   struct h5_status s;
   hid_t file;
-  long long count;   /* gas particles according to the Header */
-  double table_mass; /* MassTable[0], 0 when absent */
-  int converted;     /* values were converted from the file's Units */
+  double box[3];
+  struct particle_type gas, dark_matter;
+  float *internal_energies; /* gas only */
+  float *smoothing_lengths; /* gas only; NULL when the file has none */
+  int converted;            /* values were converted from the file's Units */
 };
 
-/* One PartType0 dataset: its name, values per particle, the type it is
- * read as, and whether it must be there and must hold integers. */
+/* One dataset of a particle group: its name, values per particle, the type
+ * it is read as, and whether it must be there and must hold integers. */
 struct dataset_spec {
   const char *name;
   int components;
@@ -78,7 +98,7 @@ static int read_numbers(struct ic_reader *r, hid_t group, const char *where,
   return n;
 }
 
-static int read_box(struct ic_reader *r, hid_t header, double box[3]) {
+static int read_box(struct ic_reader *r, hid_t header) {
   double values[3];
   const int n = read_numbers(r, header, "Header", "BoxSize", H5T_NATIVE_DOUBLE, values, 3);
   if (n < 0) return -1;
@@ -86,18 +106,33 @@ static int read_box(struct ic_reader *r, hid_t header, double box[3]) {
   if (n != 1 && n != 3)
     return h5u_fail(&r->s, "Header/BoxSize has %d values; 1 or 3 expected", n);
   for (int axis = 0; axis < 3; axis++) {
-    box[axis] = values[n == 1 ? 0 : axis];
-    if (!isfinite(box[axis]) || box[axis] <= 0.0)
+    r->box[axis] = values[n == 1 ? 0 : axis];
+    if (!isfinite(r->box[axis]) || r->box[axis] <= 0.0)
       return h5u_fail(&r->s, "Header/BoxSize[%d] is %g; it must be finite and positive",
-                      axis, box[axis]);
+                      axis, r->box[axis]);
   }
   return 0;
 }
 
-/* NumPart_Total (with the high 32 bits in NumPart_Total_HighWord, Gadget's
- * convention) or else NumPart_ThisFile: the count of type 0. */
-static int read_particle_count(struct ic_reader *r, hid_t header) {
-  long long counts[MAX_TYPES] = {0}, high[MAX_TYPES] = {0};
+/* counts[type] plus high[type] as its high 32 bits (Gadget's convention),
+ * into *total; a negative count or a high word that would overflow is an
+ * error. */
+static int combine_count(struct ic_reader *r, const char *name, int type,
+                         const long long *counts, const long long *high,
+                         long long *total) {
+  if (counts[type] < 0)
+    return h5u_fail(&r->s, "Header/%s[%d] is %lld", name, type, counts[type]);
+  if (high[type] < 0 || high[type] >= (1LL << 31))
+    return h5u_fail(&r->s, "Header/NumPart_Total_HighWord[%d] is %lld", type, high[type]);
+  *total = counts[type] + high[type] * (1LL << 32);
+  return 0;
+}
+
+/* NumPart_Total (with NumPart_Total_HighWord) or else NumPart_ThisFile:
+ * the counts of gas and dark matter.  Other types are refused rather than
+ * dropped: their mass would silently be missing from the run. */
+static int read_particle_counts(struct ic_reader *r, hid_t header) {
+  long long counts[MAX_TYPES] = {0}, high[MAX_TYPES] = {0}, total[MAX_TYPES] = {0};
   const char *name = "NumPart_Total";
   int n = read_numbers(r, header, "Header", name, H5T_NATIVE_LLONG, counts, MAX_TYPES);
   if (n > 0 && read_numbers(r, header, "Header", "NumPart_Total_HighWord", H5T_NATIVE_LLONG,
@@ -110,11 +145,21 @@ static int read_particle_count(struct ic_reader *r, hid_t header) {
   if (n < 0) return -1;
   if (n == 0)
     return h5u_fail(&r->s, "no attribute Header/NumPart_Total or NumPart_ThisFile");
-  if (high[0] < 0 || high[0] >= (1LL << 31))
-    return h5u_fail(&r->s, "Header/NumPart_Total_HighWord[0] is %lld", high[0]);
-  r->count = counts[0] + high[0] * (1LL << 32);
-  if (r->count <= 0)
-    return h5u_fail(&r->s, "Header/%s[0] is %lld: no gas particles", name, r->count);
+  for (int type = 0; type < n; type++) {
+    if (combine_count(r, name, type, counts, high, &total[type]) < 0) return -1;
+    if (type > DARK_MATTER_TYPE && total[type] != 0)
+      return h5u_fail(&r->s,
+                      "Header/%s[%d] is %lld: swiftsph reads only gas (PartType0) and "
+                      "dark matter (PartType1)",
+                      name, type, total[type]);
+  }
+  r->gas.count = total[GAS_TYPE];
+  r->dark_matter.count = total[DARK_MATTER_TYPE];
+  if (r->gas.count == 0 && r->dark_matter.count == 0)
+    return h5u_fail(&r->s,
+                    "Header/%s is 0 for types 0 and 1: no gas (PartType0) and no dark "
+                    "matter (PartType1) particles",
+                    name);
   return 0;
 }
 
@@ -130,11 +175,11 @@ static int check_header_flags(struct ic_reader *r, hid_t header) {
   if (files != 1)
     return h5u_fail(
         &r->s, "Header/NumFilesPerSnapshot is %lld; only single-file ICs are read", files);
-  if (entropy[0] != 0)
+  if (r->gas.count > 0 && entropy[GAS_TYPE] != 0)
     return h5u_fail(&r->s,
                     "Header/Flag_Entropy_ICs[0] is %lld: the file holds entropies, "
                     "swiftsph reads internal energies",
-                    entropy[0]);
+                    entropy[GAS_TYPE]);
   return 0;
 }
 
@@ -143,49 +188,48 @@ static int read_mass_table(struct ic_reader *r, hid_t header) {
   if (read_numbers(r, header, "Header", "MassTable", H5T_NATIVE_DOUBLE, table, MAX_TYPES) <
       0)
     return -1;
-  r->table_mass = table[0];
+  r->gas.table_mass = table[GAS_TYPE];
+  r->dark_matter.table_mass = table[DARK_MATTER_TYPE];
   return 0;
 }
 
-static int read_header(struct ic_reader *r, struct ic_particles *out) {
+static int read_header(struct ic_reader *r) {
   hid_t header = open_group(r, "Header");
   if (header < 0) return -1;
-  const int status =
-      read_box(r, header, out->box) < 0 || read_particle_count(r, header) < 0 ||
-              check_header_flags(r, header) < 0 || read_mass_table(r, header) < 0
-          ? -1
-          : 0;
+  const int status = read_box(r, header) < 0 || read_particle_counts(r, header) < 0 ||
+                             check_header_flags(r, header) < 0 ||
+                             read_mass_table(r, header) < 0
+                         ? -1
+                         : 0;
   H5Gclose(header);
-  out->count = r->count;
+  /* IDs the file does not give continue after the gas's 1..N. */
+  r->dark_matter.first_id = r->gas.count + 1;
   return status;
 }
 
-/* ---- PartType0 datasets ---------------------------------------------------- */
+/* ---- The datasets of a particle group --------------------------------------- */
 
-static int allocate(struct ic_reader *r, struct ic_particles *out) {
-  if ((unsigned long long)r->count > SIZE_MAX / (3 * sizeof(double)))
-    return h5u_fail(&r->s, "%lld particles do not fit in memory", r->count);
-  const size_t n = (size_t)r->count;
-  out->positions = malloc(3 * n * sizeof *out->positions);
-  out->velocities = malloc(3 * n * sizeof *out->velocities);
-  out->masses = malloc(n * sizeof *out->masses);
-  out->internal_energies = malloc(n * sizeof *out->internal_energies);
-  out->ids = malloc(n * sizeof *out->ids);
-  if (out->has_smoothing_lengths)
-    out->smoothing_lengths = malloc(n * sizeof *out->smoothing_lengths);
-  if (!out->positions || !out->velocities || !out->masses || !out->internal_energies ||
-      !out->ids || (out->has_smoothing_lengths && !out->smoothing_lengths))
-    return h5u_fail(&r->s, "no memory for %lld particles", r->count);
+static int allocate(struct ic_reader *r, struct particle_type *t) {
+  if ((unsigned long long)t->count > SIZE_MAX / (3 * sizeof(double)))
+    return h5u_fail(&r->s, "%s: %lld particles do not fit in memory", t->group, t->count);
+  const size_t n = (size_t)t->count;
+  t->positions = malloc(3 * n * sizeof *t->positions);
+  t->velocities = malloc(3 * n * sizeof *t->velocities);
+  t->masses = malloc(n * sizeof *t->masses);
+  t->ids = malloc(n * sizeof *t->ids);
+  if (!t->positions || !t->velocities || !t->masses || !t->ids)
+    return h5u_fail(&r->s, "no memory for %lld particles of %s", t->count, t->group);
   return 0;
 }
 
-static int check_type(struct ic_reader *r, hid_t dataset, const struct dataset_spec *spec) {
+static int check_type(struct ic_reader *r, const struct particle_type *t, hid_t dataset,
+                      const struct dataset_spec *spec) {
   hid_t type = H5Dget_type(dataset);
   const H5T_class_t type_class = type < 0 ? H5T_NO_CLASS : H5Tget_class(type);
   if (type >= 0) H5Tclose(type);
   if (type_class == H5T_INTEGER || (type_class == H5T_FLOAT && !spec->integers_only))
     return 0;
-  return h5u_fail(&r->s, "PartType0/%s does not hold %s", spec->name,
+  return h5u_fail(&r->s, "%s/%s does not hold %s", t->group, spec->name,
                   spec->integers_only ? "integers" : "numbers");
 }
 
@@ -199,79 +243,106 @@ static const char *describe_shape(int rank, const hsize_t *dims, char *buf, size
   return buf;
 }
 
-static int check_shape(struct ic_reader *r, hid_t dataset,
+static int check_shape(struct ic_reader *r, const struct particle_type *t, hid_t dataset,
                        const struct dataset_spec *spec) {
   hsize_t dims[H5S_MAX_RANK] = {0};
   hid_t space = H5Dget_space(dataset);
   const int rank = space < 0 ? -1 : H5Sget_simple_extent_dims(space, dims, NULL);
   if (space >= 0) H5Sclose(space);
-  if (rank < 0) return h5u_fail(&r->s, "cannot read the shape of PartType0/%s", spec->name);
+  if (rank < 0)
+    return h5u_fail(&r->s, "cannot read the shape of %s/%s", t->group, spec->name);
   const int wanted_rank = spec->components == 1 ? 1 : 2;
   if (rank != wanted_rank || (rank == 2 && dims[1] != (hsize_t)spec->components)) {
     char shape[128];
-    return h5u_fail(&r->s, "PartType0/%s has shape %s; %s expected", spec->name,
+    return h5u_fail(&r->s, "%s/%s has shape %s; %s expected", t->group, spec->name,
                     describe_shape(rank, dims, shape, sizeof shape),
                     wanted_rank == 2 ? "(N, 3)" : "(N)");
   }
-  if (dims[0] != (hsize_t)r->count)
-    return h5u_fail(&r->s, "PartType0/%s has %llu rows but the Header says %lld particles",
-                    spec->name, (unsigned long long)dims[0], r->count);
+  if (dims[0] != (hsize_t)t->count)
+    return h5u_fail(&r->s, "%s/%s has %llu rows but the Header says %lld particles",
+                    t->group, spec->name, (unsigned long long)dims[0], t->count);
   return 0;
 }
 
-/* Reads one dataset of `group` into out.  Returns 1 when read, 0 when the
- * dataset is absent and not required, -1 (recorded) otherwise. */
-static int read_dataset(struct ic_reader *r, hid_t group, const struct dataset_spec *spec,
-                        void *out) {
+/* Reads one dataset of `group` (t's) into out.  Returns 1 when read, 0 when
+ * the dataset is absent and not required, -1 (recorded) otherwise. */
+static int read_dataset(struct ic_reader *r, const struct particle_type *t, hid_t group,
+                        const struct dataset_spec *spec, void *out) {
   if (H5Lexists(group, spec->name, H5P_DEFAULT) <= 0)
-    return spec->required ? h5u_fail(&r->s, "no dataset PartType0/%s", spec->name) : 0;
+    return spec->required ? h5u_fail(&r->s, "no dataset %s/%s", t->group, spec->name) : 0;
   hid_t dataset = H5Dopen2(group, spec->name, H5P_DEFAULT);
-  if (dataset < 0) return h5u_fail(&r->s, "PartType0/%s is not a dataset", spec->name);
-  int status =
-      check_type(r, dataset, spec) < 0 || check_shape(r, dataset, spec) < 0 ? -1 : 1;
+  if (dataset < 0) return h5u_fail(&r->s, "%s/%s is not a dataset", t->group, spec->name);
+  int status = check_type(r, t, dataset, spec) < 0 || check_shape(r, t, dataset, spec) < 0
+                   ? -1
+                   : 1;
   if (status > 0 &&
       H5Dread(dataset, spec->memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
-    status = h5u_fail(&r->s, "cannot read PartType0/%s", spec->name);
+    status = h5u_fail(&r->s, "cannot read %s/%s", t->group, spec->name);
   H5Dclose(dataset);
   return status;
 }
 
-/* Masses from the dataset or, when it is absent, Gadget's MassTable[0]. */
-static int read_masses(struct ic_reader *r, hid_t group, struct ic_particles *out) {
+/* Masses from the dataset or, when it is absent, Gadget's MassTable entry
+ * of the type. */
+static int read_masses(struct ic_reader *r, struct particle_type *t, hid_t group) {
   const struct dataset_spec masses = {"Masses", 1, H5T_NATIVE_FLOAT, 0, 0};
-  const int found = read_dataset(r, group, &masses, out->masses);
+  const int found = read_dataset(r, t, group, &masses, t->masses);
   if (found != 0) return found < 0 ? -1 : 0;
-  if (r->table_mass == 0.0)
-    return h5u_fail(&r->s,
-                    "no dataset PartType0/Masses and Header/MassTable[0] is 0 or absent");
-  for (long long i = 0; i < r->count; i++)
-    out->masses[i] = (float)r->table_mass;
+  if (t->table_mass == 0.0)
+    return h5u_fail(&r->s, "no dataset %s/Masses and Header/MassTable[%d] is 0 or absent",
+                    t->group, t->type);
+  for (long long i = 0; i < t->count; i++)
+    t->masses[i] = (float)t->table_mass;
   return 0;
 }
 
-static int read_ids(struct ic_reader *r, hid_t group, struct ic_particles *out) {
+static int read_ids(struct ic_reader *r, struct particle_type *t, hid_t group) {
   const struct dataset_spec ids = {"ParticleIDs", 1, H5T_NATIVE_LLONG, 0, 1};
-  const int found = read_dataset(r, group, &ids, out->ids);
+  const int found = read_dataset(r, t, group, &ids, t->ids);
   if (found != 0) return found < 0 ? -1 : 0;
-  for (long long i = 0; i < r->count; i++)
-    out->ids[i] = i + 1;
+  for (long long i = 0; i < t->count; i++)
+    t->ids[i] = t->first_id + i;
   return 0;
 }
 
-static int read_gas(struct ic_reader *r, hid_t group, struct ic_particles *out) {
+/* What every type has: Coordinates, Velocities, Masses, ParticleIDs. */
+static int read_common(struct ic_reader *r, struct particle_type *t, hid_t group) {
   const struct dataset_spec coordinates = {"Coordinates", 3, H5T_NATIVE_DOUBLE, 1, 0};
   const struct dataset_spec velocities = {"Velocities", 3, H5T_NATIVE_FLOAT, 1, 0};
+  if (allocate(r, t) < 0 || read_dataset(r, t, group, &coordinates, t->positions) < 0 ||
+      read_dataset(r, t, group, &velocities, t->velocities) < 0 ||
+      read_masses(r, t, group) < 0)
+    return -1;
+  return read_ids(r, t, group);
+}
+
+/* The gas's InternalEnergy and, when there, SmoothingLength. */
+static int read_gas_extras(struct ic_reader *r, hid_t group) {
   const struct dataset_spec energies = {"InternalEnergy", 1, H5T_NATIVE_FLOAT, 1, 0};
   const struct dataset_spec smoothing = {"SmoothingLength", 1, H5T_NATIVE_FLOAT, 1, 0};
-  out->has_smoothing_lengths = H5Lexists(group, smoothing.name, H5P_DEFAULT) > 0;
-  if (allocate(r, out) < 0 || read_dataset(r, group, &coordinates, out->positions) < 0 ||
-      read_dataset(r, group, &velocities, out->velocities) < 0 ||
-      read_masses(r, group, out) < 0 ||
-      read_dataset(r, group, &energies, out->internal_energies) < 0 ||
-      (out->has_smoothing_lengths &&
-       read_dataset(r, group, &smoothing, out->smoothing_lengths) < 0))
+  const size_t n = (size_t)r->gas.count;
+  const int has_smoothing = H5Lexists(group, smoothing.name, H5P_DEFAULT) > 0;
+  r->internal_energies = malloc(n * sizeof *r->internal_energies);
+  if (has_smoothing) r->smoothing_lengths = malloc(n * sizeof *r->smoothing_lengths);
+  if (!r->internal_energies || (has_smoothing && !r->smoothing_lengths))
+    return h5u_fail(&r->s, "no memory for %lld particles of %s", r->gas.count,
+                    r->gas.group);
+  if (read_dataset(r, &r->gas, group, &energies, r->internal_energies) < 0 ||
+      (has_smoothing &&
+       read_dataset(r, &r->gas, group, &smoothing, r->smoothing_lengths) < 0))
     return -1;
-  return read_ids(r, group, out);
+  return 0;
+}
+
+/* Reads t's group, when the Header says it has particles. */
+static int read_particle_type(struct ic_reader *r, struct particle_type *t) {
+  if (t->count == 0) return 0;
+  hid_t group = open_group(r, t->group);
+  if (group < 0) return -1;
+  int status = read_common(r, t, group);
+  if (status == 0 && t == &r->gas) status = read_gas_extras(r, group);
+  H5Gclose(group);
+  return status;
 }
 
 /* ---- Units ----------------------------------------------------------------- */
@@ -309,22 +380,28 @@ static void scale_floats(float *values, size_t n, double factor) {
     values[i] = (float)(values[i] * factor);
 }
 
-static int convert_units(struct ic_reader *r, struct ic_particles *p,
-                         const struct unit_system *internal) {
+static void convert_type(struct particle_type *t, const struct unit_system *from,
+                         const struct unit_system *to) {
+  const size_t n = (size_t)t->count;
+  scale_doubles(t->positions, 3 * n, units_conversion_factor(from, to, LENGTH));
+  scale_floats(t->velocities, 3 * n, units_conversion_factor(from, to, VELOCITY));
+  scale_floats(t->masses, n, units_conversion_factor(from, to, MASS));
+}
+
+static int convert_units(struct ic_reader *r, const struct unit_system *internal) {
   struct unit_system file_units;
   int found = 0;
   if (read_file_units(r, &file_units, &found) < 0) return -1;
   if (!found) return 0;
-  const size_t n = (size_t)p->count;
+  const size_t n = (size_t)r->gas.count;
   const double length = units_conversion_factor(&file_units, internal, LENGTH);
-  scale_doubles(p->box, 3, length);
-  scale_doubles(p->positions, 3 * n, length);
-  scale_floats(p->velocities, 3 * n,
-               units_conversion_factor(&file_units, internal, VELOCITY));
-  scale_floats(p->masses, n, units_conversion_factor(&file_units, internal, MASS));
-  scale_floats(p->internal_energies, n,
-               units_conversion_factor(&file_units, internal, SPECIFIC_ENERGY));
-  if (p->has_smoothing_lengths) scale_floats(p->smoothing_lengths, n, length);
+  scale_doubles(r->box, 3, length);
+  convert_type(&r->gas, &file_units, internal);
+  convert_type(&r->dark_matter, &file_units, internal);
+  if (r->internal_energies)
+    scale_floats(r->internal_energies, n,
+                 units_conversion_factor(&file_units, internal, SPECIFIC_ENERGY));
+  if (r->smoothing_lengths) scale_floats(r->smoothing_lengths, n, length);
   r->converted = 1;
   return 0;
 }
@@ -333,7 +410,7 @@ static int convert_units(struct ic_reader *r, struct ic_particles *p,
 
 enum bound { FINITE, NON_NEGATIVE, POSITIVE };
 
-static int check_value(struct ic_reader *r, const struct ic_particles *p, long long i,
+static int check_value(struct ic_reader *r, const struct particle_type *t, long long i,
                        const char *dataset, int component, double value, enum bound bound) {
   static const char *const rules[] = {"finite", "finite and >= 0", "finite and > 0"};
   const int ok = isfinite(value) && (bound == FINITE || value > 0.0 ||
@@ -341,59 +418,109 @@ static int check_value(struct ic_reader *r, const struct ic_particles *p, long l
   if (ok) return 0;
   char index[16] = "";
   if (component >= 0) snprintf(index, sizeof index, "[%d]", component);
-  return h5u_fail(&r->s, "particle %lld (ID %lld): PartType0/%s%s is %g%s; it must be %s",
-                  i, p->ids[i], dataset, index, value,
+  return h5u_fail(&r->s, "particle %lld (ID %lld): %s/%s%s is %g%s; it must be %s", i,
+                  t->ids[i], t->group, dataset, index, value,
                   r->converted ? " (in internal units)" : "", rules[bound]);
 }
 
-static int check_inside_box(struct ic_reader *r, const struct ic_particles *p, long long i,
+static int check_inside_box(struct ic_reader *r, const struct particle_type *t, long long i,
                             int axis) {
-  const double x = p->positions[3 * i + axis];
-  if (x >= 0.0 && x < p->box[axis]) return 0;
+  const double x = t->positions[3 * i + axis];
+  if (x >= 0.0 && x < r->box[axis]) return 0;
   return h5u_fail(&r->s,
-                  "particle %lld (ID %lld): PartType0/Coordinates[%d] (%c) is %.17g%s, "
+                  "particle %lld (ID %lld): %s/Coordinates[%d] (%c) is %.17g%s, "
                   "outside [0, %.17g) of the periodic box",
-                  i, p->ids[i], axis, "xyz"[axis], x,
-                  r -> converted ? " (in internal units)" : "", p->box[axis]);
+                  i, t->ids[i], t->group, axis, "xyz"[axis], x,
+                  r->converted ? " (in internal units)" : "", r->box[axis]);
 }
 
-static int check_particle(struct ic_reader *r, const struct ic_particles *p, long long i,
-                          int periodic) {
+/* What every type's particle i must satisfy. */
+static int check_common(struct ic_reader *r, const struct particle_type *t, long long i,
+                        int periodic) {
   for (int axis = 0; axis < 3; axis++) {
-    if (check_value(r, p, i, "Coordinates", axis, p->positions[3 * i + axis], FINITE) < 0 ||
-        check_value(r, p, i, "Velocities", axis, p->velocities[3 * i + axis], FINITE) < 0 ||
-        (periodic && check_inside_box(r, p, i, axis) < 0))
+    if (check_value(r, t, i, "Coordinates", axis, t->positions[3 * i + axis], FINITE) < 0 ||
+        check_value(r, t, i, "Velocities", axis, t->velocities[3 * i + axis], FINITE) < 0 ||
+        (periodic && check_inside_box(r, t, i, axis) < 0))
       return -1;
   }
-  if (check_value(r, p, i, "Masses", -1, p->masses[i], POSITIVE) < 0 ||
-      check_value(r, p, i, "InternalEnergy", -1, p->internal_energies[i], NON_NEGATIVE) < 0)
+  return check_value(r, t, i, "Masses", -1, t->masses[i], POSITIVE);
+}
+
+static int check_gas_extras(struct ic_reader *r, long long i) {
+  if (check_value(r, &r->gas, i, "InternalEnergy", -1, r->internal_energies[i],
+                  NON_NEGATIVE) < 0)
     return -1;
-  if (p->has_smoothing_lengths)
-    return check_value(r, p, i, "SmoothingLength", -1, p->smoothing_lengths[i],
+  if (r->smoothing_lengths)
+    return check_value(r, &r->gas, i, "SmoothingLength", -1, r->smoothing_lengths[i],
                        NON_NEGATIVE);
   return 0;
 }
 
-/* ---- ic_read ---------------------------------------------------------------- */
-
-static int read_file(struct ic_reader *r, int periodic, const struct unit_system *internal,
-                     struct ic_particles *out) {
-  if (read_header(r, out) < 0) return -1;
-  hid_t gas = open_group(r, "PartType0");
-  if (gas < 0) return -1;
-  const int status = read_gas(r, gas, out);
-  H5Gclose(gas);
-  if (status < 0 || convert_units(r, out, internal) < 0) return -1;
-  for (long long i = 0; i < out->count; i++) {
-    if (check_particle(r, out, i, periodic) < 0) return -1;
+static int check_values(struct ic_reader *r, int periodic) {
+  for (long long i = 0; i < r->gas.count; i++) {
+    if (check_common(r, &r->gas, i, periodic) < 0 || check_gas_extras(r, i) < 0) return -1;
+  }
+  for (long long i = 0; i < r->dark_matter.count; i++) {
+    if (check_common(r, &r->dark_matter, i, periodic) < 0) return -1;
   }
   return 0;
 }
 
+/* ---- Handing over or freeing the arrays ------------------------------------ */
+
+static void free_type(struct particle_type *t) {
+  free(t->positions);
+  free(t->velocities);
+  free(t->masses);
+  free(t->ids);
+}
+
+static void free_reader(struct ic_reader *r) {
+  free_type(&r->gas);
+  free_type(&r->dark_matter);
+  free(r->internal_energies);
+  free(r->smoothing_lengths);
+}
+
+/* Moves the arrays of a reader that has read and checked everything into
+ * out (which then owns them). */
+static void hand_over(const struct ic_reader *r, struct ic_particles *out) {
+  out->count = r->gas.count;
+  memcpy(out->box, r->box, sizeof out->box);
+  out->positions = r->gas.positions;
+  out->velocities = r->gas.velocities;
+  out->masses = r->gas.masses;
+  out->internal_energies = r->internal_energies;
+  out->smoothing_lengths = r->smoothing_lengths;
+  out->ids = r->gas.ids;
+  out->has_smoothing_lengths = r->smoothing_lengths != NULL;
+  out->dark_matter = (struct ic_dark_matter){
+      .count = r->dark_matter.count,
+      .positions = r->dark_matter.positions,
+      .velocities = r->dark_matter.velocities,
+      .masses = r->dark_matter.masses,
+      .ids = r->dark_matter.ids,
+  };
+}
+
+/* ---- ic_read ---------------------------------------------------------------- */
+
+static int read_file(struct ic_reader *r, int periodic,
+                     const struct unit_system *internal) {
+  if (read_header(r) < 0 || read_particle_type(r, &r->gas) < 0 ||
+      read_particle_type(r, &r->dark_matter) < 0 || convert_units(r, internal) < 0)
+    return -1;
+  return check_values(r, periodic);
+}
+
 int ic_read(const char *path, int periodic, const struct unit_system *internal,
             struct ic_particles *out, struct sph_error *e) {
-  struct ic_reader r = {.s = {.kind = "IC file", .path = path ? path : "", .e = e},
-                        .file = H5I_INVALID_HID};
+  struct ic_reader r = {
+      .s = {.kind = "IC file", .path = path ? path : "", .e = e},
+      .file = H5I_INVALID_HID,
+      .gas = {.group = "PartType0", .type = GAS_TYPE, .first_id = 1},
+      .dark_matter = {.group = "PartType1", .type = DARK_MATTER_TYPE},
+  };
   if (!out) return h5u_fail(&r.s, "no ic_particles to read into");
   memset(out, 0, sizeof *out);
   if (!*r.s.path) return h5u_fail(&r.s, "no path given");
@@ -407,11 +534,14 @@ int ic_read(const char *path, int periodic, const struct unit_system *internal,
   if (status == 0) {
     r.file = H5Fopen(r.s.path, H5F_ACC_RDONLY, H5P_DEFAULT);
     status = r.file < 0 ? h5u_fail(&r.s, "HDF5 cannot open it")
-                        : read_file(&r, periodic, internal, out);
+                        : read_file(&r, periodic, internal);
   }
   if (r.file >= 0) H5Fclose(r.file);
   h5u_leave(&saved);
-  if (status < 0) ic_free(out);
+  if (status < 0)
+    free_reader(&r);
+  else
+    hand_over(&r, out);
   return status;
 }
 
@@ -423,5 +553,9 @@ void ic_free(struct ic_particles *ic) {
   free(ic->internal_energies);
   free(ic->smoothing_lengths);
   free(ic->ids);
+  free(ic->dark_matter.positions);
+  free(ic->dark_matter.velocities);
+  free(ic->dark_matter.masses);
+  free(ic->dark_matter.ids);
   memset(ic, 0, sizeof *ic);
 }

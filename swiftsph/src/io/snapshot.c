@@ -1,10 +1,12 @@
 /* snapshot.c - the snapshot writer (see snapshot.h and
  * docs/swiftsph/snapshots.md).
  *
- * snapshot_write checks the caller's header and field table, writes the
+ * snapshot_write checks the caller's header and particle groups, writes the
  * whole file under a temporary name in the target directory (metadata
- * groups first, then one PartType0 dataset per field, gathered from the
- * strided caller data into a buffer of ROWS_PER_BLOCK particles at a time),
+ * groups first, with the Header counting each group's particles under its
+ * type; then for each particle group its PartType<n> group with one dataset
+ * per field, gathered from the strided caller data into a buffer of
+ * ROWS_PER_BLOCK particles at a time),
  * closes and fsyncs it, and renames it over the final name: rename() within
  * a directory is atomic, so readers see either the old file or the complete
  * new one. */
@@ -24,10 +26,6 @@
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
-
-/* SWIFT's particle types (gas, dark matter, ..., neutrinos); only type 0 is
- * written. */
-enum { PARTICLE_TYPES = 7 };
 
 /* Particles converted per block: 64 Ki rows of 3 doubles are 1.5 MiB. */
 enum { ROWS_PER_BLOCK = 1 << 16 };
@@ -76,44 +74,73 @@ static int check_header(struct h5_status *s, const struct snapshot_header *h) {
                       h->box[axis]);
   }
   if (!isfinite(h->time)) return h5u_fail(s, "the time is %g", h->time);
-  if (h->particles < 0) return h5u_fail(s, "%lld particles", h->particles);
-  if (check_attributes(s, "HydroScheme", h->hydro_scheme, h->hydro_scheme_count) < 0)
+  if (check_attributes(s, "HydroScheme", h->hydro_scheme, h->hydro_scheme_count) < 0 ||
+      check_attributes(s, "GravityScheme", h->gravity_scheme, h->gravity_scheme_count) < 0)
     return -1;
   return check_attributes(s, "Parameters", h->parameters, h->parameter_count);
 }
 
-static int check_field(struct h5_status *s, const struct io_field *f, long long rows) {
+/* "PartType1" for type 1 (type must be a valid one). */
+static const char *group_name(int type, char *buf, size_t size) {
+  snprintf(buf, size, "PartType%d", type);
+  return buf;
+}
+
+/* Field f of the particle group named `group`, which has `rows` particles. */
+static int check_field(struct h5_status *s, const char *group, const struct io_field *f,
+                       long long rows) {
   if (!f->name || !*f->name || strchr(f->name, '/'))
-    return h5u_fail(s, "field name '%s' is empty or has a '/'",
+    return h5u_fail(s, "%s: field name '%s' is empty or has a '/'", group,
                     f->name ? f->name : "(null)");
   if (component_size(f->type) == 0)
-    return h5u_fail(s, "field %s has unknown type %d", f->name, (int)f->type);
+    return h5u_fail(s, "%s: field %s has unknown type %d", group, f->name, (int)f->type);
   if (f->components != 1 && f->components != 3)
-    return h5u_fail(s, "field %s has %d components (1 or 3 allowed)", f->name,
+    return h5u_fail(s, "%s: field %s has %d components (1 or 3 allowed)", group, f->name,
                     f->components);
-  if (rows > 0 && !f->data) return h5u_fail(s, "field %s has no data", f->name);
+  if (rows > 0 && !f->data) return h5u_fail(s, "%s: field %s has no data", group, f->name);
   if (rows > 0 && f->stride < (size_t)f->components * component_size(f->type))
-    return h5u_fail(s, "field %s has stride %zu, less than its value's %zu bytes", f->name,
-                    f->stride, (size_t)f->components * component_size(f->type));
+    return h5u_fail(s, "%s: field %s has stride %zu, less than its value's %zu bytes",
+                    group, f->name, f->stride,
+                    (size_t)f->components * component_size(f->type));
   if (strcmp(f->name, COORDINATES) == 0 && (f->components != 3 || f->type == IO_INT64))
-    return h5u_fail(s, "field %s must have 3 float or double components", COORDINATES);
+    return h5u_fail(s, "%s: field %s must have 3 float or double components", group,
+                    COORDINATES);
   return 0;
 }
 
-static int check_fields(struct h5_status *s, const struct io_field *fields, int count,
-                        long long rows) {
-  if (count < 0 || (count > 0 && !fields))
-    return h5u_fail(s, "%d fields given without a table", count);
+static int check_group(struct h5_status *s, const struct io_particle_group *g) {
+  char group[16];
+  if (g->type < 0 || g->type >= SNAPSHOT_PARTICLE_TYPES)
+    return h5u_fail(s, "particle type %d given (0 to %d allowed)", g->type,
+                    SNAPSHOT_PARTICLE_TYPES - 1);
+  group_name(g->type, group, sizeof group);
+  if (g->count < 0) return h5u_fail(s, "%s: %lld particles", group, g->count);
+  if (g->field_count < 0 || (g->field_count > 0 && !g->fields))
+    return h5u_fail(s, "%s: %d fields given without a table", group, g->field_count);
   int has_coordinates = 0;
-  for (int i = 0; i < count; i++) {
-    if (check_field(s, &fields[i], rows) < 0) return -1;
+  for (int i = 0; i < g->field_count; i++) {
+    const struct io_field *f = &g->fields[i];
+    if (check_field(s, group, f, g->count) < 0) return -1;
     for (int j = 0; j < i; j++) {
-      if (strcmp(fields[i].name, fields[j].name) == 0)
-        return h5u_fail(s, "field %s is given twice", fields[i].name);
+      if (strcmp(f->name, g->fields[j].name) == 0)
+        return h5u_fail(s, "%s: field %s is given twice", group, f->name);
     }
-    has_coordinates |= strcmp(fields[i].name, COORDINATES) == 0;
+    has_coordinates |= strcmp(f->name, COORDINATES) == 0;
   }
-  if (!has_coordinates) return h5u_fail(s, "no %s field given", COORDINATES);
+  if (!has_coordinates) return h5u_fail(s, "%s: no %s field given", group, COORDINATES);
+  return 0;
+}
+
+static int check_groups(struct h5_status *s, const struct io_particle_group *groups,
+                        int count) {
+  if (count <= 0 || !groups) return h5u_fail(s, "no particle groups given");
+  for (int i = 0; i < count; i++) {
+    if (check_group(s, &groups[i]) < 0) return -1;
+    for (int j = 0; j < i; j++) {
+      if (groups[i].type == groups[j].type)
+        return h5u_fail(s, "particle type %d is given twice", groups[i].type);
+    }
+  }
   return 0;
 }
 
@@ -143,21 +170,30 @@ static int check_directory(struct h5_status *s, const char *dir) {
 
 /* ---- Metadata groups ------------------------------------------------------ */
 
-/* Gadget's convention: NumPart_Total holds the low 32 bits of each count
- * and NumPart_Total_HighWord the rest. */
-static void write_particle_counts(struct h5_status *s, hid_t header, long long count) {
-  const long long this_file[PARTICLE_TYPES] = {count};
-  const unsigned low[PARTICLE_TYPES] = {(unsigned)(count & 0xffffffffLL)};
-  const unsigned high[PARTICLE_TYPES] = {(unsigned)(count >> 32)};
-  const int can_have[PARTICLE_TYPES] = {1};
+/* Each group's count under its type, 0 for the others.  Gadget's
+ * convention: NumPart_Total holds the low 32 bits of each count and
+ * NumPart_Total_HighWord the rest. */
+static void write_particle_counts(struct h5_status *s, hid_t header,
+                                  const struct io_particle_group *groups, int count) {
+  enum { TYPES = SNAPSHOT_PARTICLE_TYPES };
+  long long this_file[TYPES] = {0};
+  unsigned low[TYPES] = {0}, high[TYPES] = {0};
+  int can_have[TYPES] = {0};
+  for (int i = 0; i < count; i++) {
+    const int type = groups[i].type;
+    this_file[type] = groups[i].count;
+    low[type] = (unsigned)(groups[i].count & 0xffffffffLL);
+    high[type] = (unsigned)(groups[i].count >> 32);
+    can_have[type] = 1;
+  }
   h5u_write_numbers(s, header, "NumPart_ThisFile", H5T_STD_I64LE, H5T_NATIVE_LLONG,
-                    this_file, PARTICLE_TYPES);
+                    this_file, TYPES);
   h5u_write_numbers(s, header, "NumPart_Total", H5T_STD_U32LE, H5T_NATIVE_UINT, low,
-                    PARTICLE_TYPES);
+                    TYPES);
   h5u_write_numbers(s, header, "NumPart_Total_HighWord", H5T_STD_U32LE, H5T_NATIVE_UINT,
-                    high, PARTICLE_TYPES);
+                    high, TYPES);
   h5u_write_numbers(s, header, "CanHaveTypes", H5T_STD_I32LE, H5T_NATIVE_INT, can_have,
-                    PARTICLE_TYPES);
+                    TYPES);
 }
 
 /* In the form swiftsimio parses ("%H:%M:%S %Y-%m-%d %Z"), in UTC so that it
@@ -171,17 +207,18 @@ static void write_snapshot_date(struct h5_status *s, hid_t header) {
 }
 
 static void write_header_group(struct h5_status *s, hid_t file,
-                               const struct snapshot_header *h) {
+                               const struct snapshot_header *h,
+                               const struct io_particle_group *groups, int group_count) {
   hid_t header = h5u_create_group(s, file, "Header");
   if (header < 0) return;
-  const double mass_table[PARTICLE_TYPES] = {0};
-  const unsigned entropy_flags[PARTICLE_TYPES] = {0};
+  const double mass_table[SNAPSHOT_PARTICLE_TYPES] = {0};
+  const unsigned entropy_flags[SNAPSHOT_PARTICLE_TYPES] = {0};
   h5u_write_numbers(s, header, "BoxSize", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, h->box, 3);
-  write_particle_counts(s, header, h->particles);
+  write_particle_counts(s, header, groups, group_count);
   h5u_write_numbers(s, header, "MassTable", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, mass_table,
-                    PARTICLE_TYPES);
+                    SNAPSHOT_PARTICLE_TYPES);
   h5u_write_numbers(s, header, "Flag_Entropy_ICs", H5T_STD_U32LE, H5T_NATIVE_UINT,
-                    entropy_flags, PARTICLE_TYPES);
+                    entropy_flags, SNAPSHOT_PARTICLE_TYPES);
   h5u_write_int(s, header, "NumFilesPerSnapshot", 1);
   h5u_write_int(s, header, "ThisFile", 0);
   h5u_write_double(s, header, "Time", h->time);
@@ -241,12 +278,13 @@ static void write_cosmology_group(struct h5_status *s, hid_t file) {
 
 /* SWIFT's engine policies; pynbody and yt read "cosmological integration"
  * (without it pynbody takes the file for GADGET's, with GADGET's units). */
-static void write_policy_group(struct h5_status *s, hid_t file) {
-  static const struct {
+static void write_policy_group(struct h5_status *s, hid_t file,
+                               const struct snapshot_header *h) {
+  const struct {
     const char *name;
     int on;
-  } policies[] = {{"hydro", 1},
-                  {"self gravity", 0},
+  } policies[] = {{"hydro", h->hydro != 0},
+                  {"self gravity", h->self_gravity != 0},
                   {"external gravity", 0},
                   {"cosmological integration", 0},
                   {"temperature", 0},
@@ -302,16 +340,21 @@ static void write_attribute_group(struct h5_status *s, hid_t file, const char *n
 }
 
 static void write_metadata(struct h5_status *s, hid_t file,
-                           const struct snapshot_header *h) {
-  write_header_group(s, file, h);
+                           const struct snapshot_header *h,
+                           const struct io_particle_group *groups, int group_count) {
+  write_header_group(s, file, h, groups, group_count);
   /* Values are stored in the internal units, so both groups are the same. */
   write_units_group(s, file, "Units", h->units);
   write_units_group(s, file, "InternalCodeUnits", h->units);
   write_code_group(s, file);
   write_cosmology_group(s, file);
-  write_policy_group(s, file);
+  write_policy_group(s, file, h);
   write_parameters_group(s, file, h);
+  /* yt reads HydroScheme even from a file without gas. */
   write_attribute_group(s, file, "HydroScheme", h->hydro_scheme, h->hydro_scheme_count);
+  if (h->self_gravity)
+    write_attribute_group(s, file, "GravityScheme", h->gravity_scheme,
+                          h->gravity_scheme_count);
   write_attribute_group(s, file, "SubgridScheme", NULL, 0);
 }
 
@@ -330,15 +373,23 @@ static hid_t stored_type(const struct io_field *f) {
                                 : H5T_STD_I64LE;
 }
 
-static hid_t create_field_dataset(struct h5_status *s, hid_t group,
-                                  const struct io_field *f, long long rows) {
-  const hsize_t dims[2] = {(hsize_t)rows, (hsize_t)f->components};
+/* The PartType<n> group being written: its id, its name for messages and
+ * the rows of its datasets. */
+struct open_group {
+  hid_t id;
+  char name[16];
+  long long rows;
+};
+
+static hid_t create_field_dataset(struct h5_status *s, const struct open_group *g,
+                                  const struct io_field *f) {
+  const hsize_t dims[2] = {(hsize_t)g->rows, (hsize_t)f->components};
   hid_t space = H5Screate_simple(f->components == 1 ? 1 : 2, dims, NULL);
   hid_t dataset = space < 0 ? H5I_INVALID_HID
-                            : H5Dcreate2(group, f->name, stored_type(f), space, H5P_DEFAULT,
+                            : H5Dcreate2(g->id, f->name, stored_type(f), space, H5P_DEFAULT,
                                          H5P_DEFAULT, H5P_DEFAULT);
   if (space >= 0) H5Sclose(space);
-  if (dataset < 0) h5u_fail(s, "cannot create dataset PartType0/%s", f->name);
+  if (dataset < 0) h5u_fail(s, "cannot create dataset %s/%s", g->name, f->name);
   return dataset;
 }
 
@@ -360,8 +411,9 @@ static const char *system_cause(int error, char *buf, size_t size) {
   return buf;
 }
 
-static void write_rows(struct h5_status *s, hid_t dataset, const struct io_field *f,
-                       long long first, long long count, const char *buffer) {
+static void write_rows(struct h5_status *s, hid_t dataset, const struct open_group *g,
+                       const struct io_field *f, long long first, long long count,
+                       const char *buffer) {
   const hsize_t start[2] = {(hsize_t)first, 0};
   const hsize_t size[2] = {(hsize_t)count, (hsize_t)f->components};
   hid_t file_space = H5Dget_space(dataset);
@@ -377,12 +429,13 @@ static void write_rows(struct h5_status *s, hid_t dataset, const struct io_field
   const int error = errno;
   char cause[128];
   if (status < 0)
-    h5u_fail(s, "cannot write particles %lld to %lld of dataset PartType0/%s%s", first,
-             first + count - 1, f->name, system_cause(error, cause, sizeof cause));
+    h5u_fail(s, "cannot write particles %lld to %lld of dataset %s/%s%s", first,
+             first + count - 1, g->name, f->name, system_cause(error, cause, sizeof cause));
 }
 
-static void write_field_values(struct h5_status *s, hid_t dataset, const struct io_field *f,
-                               long long rows) {
+static void write_field_values(struct h5_status *s, hid_t dataset,
+                               const struct open_group *g, const struct io_field *f) {
+  const long long rows = g->rows;
   if (rows == 0) return;
   const long long block = rows < ROWS_PER_BLOCK ? rows : ROWS_PER_BLOCK;
   char *buffer = malloc((size_t)block * f->components * component_size(f->type));
@@ -393,7 +446,7 @@ static void write_field_values(struct h5_status *s, hid_t dataset, const struct 
   for (long long first = 0; first < rows && !s->failed; first += block) {
     const long long count = rows - first < block ? rows - first : block;
     gather_rows(f, first, count, buffer);
-    write_rows(s, dataset, f, first, count, buffer);
+    write_rows(s, dataset, g, f, first, count, buffer);
   }
   free(buffer);
 }
@@ -477,30 +530,32 @@ static void write_field_notes(struct h5_status *s, hid_t dataset,
   h5u_write_int(s, dataset, "Property can be converted to comoving", 1);
 }
 
-static void write_field(struct h5_status *s, hid_t group, const struct io_field *f,
-                        const struct snapshot_header *h) {
-  hid_t dataset = create_field_dataset(s, group, f, h->particles);
+static void write_field(struct h5_status *s, const struct open_group *g,
+                        const struct io_field *f, const struct unit_system *units) {
+  hid_t dataset = create_field_dataset(s, g, f);
   if (dataset < 0) return;
-  write_field_values(s, dataset, f, h->particles);
-  write_field_units(s, dataset, f, h->units);
+  write_field_values(s, dataset, g, f);
+  write_field_units(s, dataset, f, units);
   write_field_notes(s, dataset, f);
-  if (H5Dclose(dataset) < 0) h5u_fail(s, "cannot close dataset PartType0/%s", f->name);
+  if (H5Dclose(dataset) < 0) h5u_fail(s, "cannot close dataset %s/%s", g->name, f->name);
 }
 
-static void write_particles(struct h5_status *s, hid_t file,
-                            const struct snapshot_header *h, const struct io_field *fields,
-                            int count) {
-  hid_t group = h5u_create_group(s, file, "PartType0");
-  if (group < 0) return;
-  for (int i = 0; i < count && !s->failed; i++)
-    write_field(s, group, &fields[i], h);
-  H5Gclose(group);
+static void write_particle_group(struct h5_status *s, hid_t file,
+                                 const struct io_particle_group *particles,
+                                 const struct unit_system *units) {
+  struct open_group g = {.rows = particles->count};
+  group_name(particles->type, g.name, sizeof g.name);
+  g.id = h5u_create_group(s, file, g.name);
+  if (g.id < 0) return;
+  for (int i = 0; i < particles->field_count && !s->failed; i++)
+    write_field(s, &g, &particles->fields[i], units);
+  H5Gclose(g.id);
 }
 
 /* ---- The file and its atomic publication ---------------------------------- */
 
 static int write_file(struct h5_status *s, const char *tmp, const struct snapshot_header *h,
-                      const struct io_field *fields, int count) {
+                      const struct io_particle_group *groups, int group_count) {
   hid_t access_list = H5Pcreate(H5P_FILE_ACCESS);
   /* STRONG: H5Fclose also closes anything an error path left open, so the
    * file is really flushed and closed when H5Fclose returns. */
@@ -509,8 +564,9 @@ static int write_file(struct h5_status *s, const char *tmp, const struct snapsho
                          access_list >= 0 ? access_list : H5P_DEFAULT);
   if (access_list >= 0) H5Pclose(access_list);
   if (file < 0) return h5u_fail(s, "cannot create the temporary file '%s'", tmp);
-  write_metadata(s, file, h);
-  write_particles(s, file, h, fields, count);
+  write_metadata(s, file, h, groups, group_count);
+  for (int i = 0; i < group_count && !s->failed; i++)
+    write_particle_group(s, file, &groups[i], h->units);
   errno = 0;
   const herr_t closed = H5Fclose(file);
   const int error = errno;
@@ -551,16 +607,17 @@ static int publish(struct h5_status *s, const char *tmp, const char *dir) {
 }
 
 int snapshot_write(const char *path, const struct snapshot_header *h,
-                   const struct io_field *fields, int field_count, struct sph_error *e) {
+                   const struct io_particle_group *groups, int group_count,
+                   struct sph_error *e) {
   struct h5_status s = {.kind = "snapshot", .path = path ? path : "", .e = e};
   char tmp[MAX_PATH], dir[MAX_PATH];
   if (!*s.path) return h5u_fail(&s, "no path given");
-  if (check_header(&s, h) < 0 || check_fields(&s, fields, field_count, h->particles) < 0 ||
+  if (check_header(&s, h) < 0 || check_groups(&s, groups, group_count) < 0 ||
       split_path(&s, tmp, dir) < 0 || check_directory(&s, dir) < 0)
     return -1;
   struct h5u_saved saved;
   h5u_enter(&saved);
-  int status = write_file(&s, tmp, h, fields, field_count);
+  int status = write_file(&s, tmp, h, groups, group_count);
   h5u_leave(&saved);
   if (status == 0) status = publish(&s, tmp, dir);
   if (status < 0) remove(tmp);

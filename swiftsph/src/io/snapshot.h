@@ -1,11 +1,12 @@
 /* snapshot.h - writes swiftsph's snapshots: HDF5 files in SWIFT's layout, so
  * that swiftsimio, yt and pynbody open them with their units.
  *
- * The writer knows nothing of swiftsph's particle struct: the caller hands a
- * table of fields, each a pointer to the first particle's value and the
- * stride in bytes to the next particle's, so that the table can point into
- * an array of structs.  The layout (groups, attributes, unit exponents) is
- * described in docs/swiftsph/snapshots.md. */
+ * The writer knows nothing of swiftsph's particle structs: the caller hands
+ * one group per particle type written (SWIFT's PartType0 gas, PartType1
+ * dark matter, ...), each a table of fields; a field is a pointer to the
+ * first particle's value and the stride in bytes to the next particle's, so
+ * that the table can point into an array of structs.  The layout (groups,
+ * attributes, unit exponents) is described in docs/swiftsph/snapshots.md. */
 #ifndef SWIFTSPH_IO_SNAPSHOT_H
 #define SWIFTSPH_IO_SNAPSHOT_H
 
@@ -23,7 +24,7 @@ enum io_type {
   IO_INT64   /* int64_t (long long) */
 };
 
-/* One dataset of PartType0. */
+/* One dataset of a particle group. */
 struct io_field {
   const char *name;        /* dataset name, e.g. "Coordinates" (no '/') */
   const char *description; /* its Description attribute; NULL writes "" */
@@ -50,18 +51,40 @@ struct io_attribute {
   double number;
 };
 
+/* SWIFT's particle types: 0 gas, 1 dark matter, 2 background dark matter,
+ * 3 sinks, 4 stars, 5 black holes, 6 neutrinos.  The Header's per-type
+ * arrays have this many elements. */
+enum { SNAPSHOT_PARTICLE_TYPES = 7 };
+
+/* The particles of one type: written as group PartType<type>, with one
+ * dataset of `count` rows per field. */
+struct io_particle_group {
+  int type;       /* 0 .. SNAPSHOT_PARTICLE_TYPES - 1 */
+  long long count; /* >= 0 */
+  const struct io_field *fields;
+  int field_count;
+};
+
 /* What the snapshot's metadata groups hold. */
 struct snapshot_header {
   double box[3];       /* BoxSize, internal units, each finite and > 0 */
   double time;         /* simulation time, internal units */
-  long long particles; /* number of gas particles (>= 0): rows of each field */
   int periodic;        /* 0 or 1: written as Parameters/InitialConditions:periodic */
   const struct unit_system *units; /* the internal units the values are in */
+  /* The physics of the run, written as Policy "hydro" and "self gravity"
+   * (0 or 1).  GravityScheme is written only with self gravity; HydroScheme
+   * always (yt opens it even in a file without gas), empty when
+   * hydro_scheme_count is 0. */
+  int hydro, self_gravity;
   /* Written as attributes of group HydroScheme, numbers as 1-element double
    * arrays.  swiftsimio reads "Adiabatic index", "Scheme", "Kernel function",
    * "Kernel eta", "Kernel target N_ngb", "CFL parameter", "Dimension"... */
   const struct io_attribute *hydro_scheme;
   int hydro_scheme_count;
+  /* Attributes of group GravityScheme, in the same form (softenings, opening
+   * criterion, mesh...). */
+  const struct io_attribute *gravity_scheme;
+  int gravity_scheme_count;
   /* The run-time parameters, "Section:key" -> value, written as string
    * attributes of group Parameters (numbers formatted in the shortest form
    * that reads back to the same double). */
@@ -70,11 +93,18 @@ struct snapshot_header {
   const char *run_name; /* Header RunName; NULL writes "" */
 };
 
-/* Writes a snapshot of h and of the field_count fields to `path`.
+/* Writes a snapshot of h and of the group_count particle groups to `path`.
  *
- * One field must be "Coordinates" with 3 components of IO_FLOAT or
- * IO_DOUBLE; it is stored as double whatever its type.  pynbody also needs a
- * "ParticleIDs" field and yt's SPH fields want "Masses" and
+ * At least one group must be given, each type at most once; groups are
+ * written as given (a group of 0 particles has empty datasets: callers leave
+ * out the types they have none of).  The Header's NumPart_ThisFile,
+ * NumPart_Total (+ _HighWord) and CanHaveTypes count the groups' particles
+ * per type (0 for the types not given); MassTable is all zeros, masses
+ * being per-particle datasets.
+ *
+ * In each group one field must be "Coordinates" with 3 components of
+ * IO_FLOAT or IO_DOUBLE; it is stored as double whatever its type.  pynbody
+ * also needs "ParticleIDs" and yt's SPH fields want "Masses" and
  * "SmoothingLengths" (see docs/swiftsph/snapshots.md for the usual names).
  * Parameters/InitialConditions:periodic is always written from h->periodic
  * as "0" or "1" (yt parses it with int()); an entry of that name in
@@ -86,14 +116,16 @@ struct snapshot_header {
  * crash or an error never leaves a truncated file under the final name and
  * an existing `path` is replaced only by a complete file.
  *
- * Returns 0 on success.  On failure (bad header or fields, a directory that
- * does not exist or is not writable, any HDF5 or file-system step failing)
- * removes the temporary, leaves `path` as it was, fills e with one line
- * naming the path and the failing step or value, and returns -1.  Nothing is
+ * Returns 0 on success.  On failure (bad header, groups or fields, a
+ * directory that does not exist or is not writable, any HDF5 or file-system
+ * step failing) removes the temporary, leaves `path` as it was, fills e
+ * with one line naming the path, the group and the failing step or value,
+ * and returns -1.  Nothing is
  * printed: HDF5's own error printing is off during the call.
  * As the process's first HDF5 call it also switches off HDF5's clean-up at
  * exit (see h5u_enter in hdf5_util.h for why). */
 int snapshot_write(const char *path, const struct snapshot_header *h,
-                   const struct io_field *fields, int field_count, struct sph_error *e);
+                   const struct io_particle_group *groups, int group_count,
+                   struct sph_error *e);
 
 #endif

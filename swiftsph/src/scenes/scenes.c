@@ -12,6 +12,8 @@
  *   15 particles nearest the centre.
  * noh, gresho, kelvin-helmholtz, square, high-mach-sod: the hard cases,
  *   built in hard_scenes.c (see there and docs/swiftsph/scenes.md).
+ * plummer, evrard, clustered-box, cold-collapse: the self-gravity scenes,
+ *   built in gravity_scenes.c (docs/swiftsph/gravity_scenes.md).
  * All use gamma from SPH:adiabatic_index (5/3 by default). */
 #include "scenes/scenes.h"
 
@@ -20,6 +22,7 @@
 #include <string.h>
 
 #include "params/params.h"
+#include "scenes/gravity_scenes.h"
 #include "scenes/hard_scenes.h"
 #include "scenes/placement.h"
 
@@ -176,28 +179,93 @@ static const char *const high_mach_sod_defaults[] = {
     "Snapshots:delta_time", "0.005", "Statistics:delta_time", "0.0005",
     "InitialConditions:periodic", "1", NULL};
 
+/* The gravity scenes, in G = 1 units.  Softenings are Plummer-equivalent
+ * (gravity/softening.h: Newtonian beyond 3 epsilon) and sized for the
+ * default resolution; they scale as the spacing, N^(-1/3).
+ * plummer: 64 000 particles; the core (rho_0 = 3 / (4 pi a^3) = 1.17) has
+ *   a spacing (m / rho_0)^(1/3) = 0.024, and epsilon = 0.01 is 0.42 of it
+ *   and 1.7% of a: forces are Newtonian beyond 0.03, inside the 10%
+ *   Lagrangian radius (0.26).  t_end 10 is 3.5 crossing times (2 sqrt 2),
+ *   far below the two-body relaxation time (~N / (8 ln N) crossings, 2000),
+ *   so the Lagrangian radii must stay put.  Where |a| peaks (1.1, at
+ *   r = a / sqrt 2) Gravity:eta 0.025 gives dt = 0.021; dt_max 0.05 caps
+ *   only the halo.
+ * evrard: ~32 800 gas particles.  By t = 0.8 the innermost 1% of the gas
+ *   reaches rho ~ 160 (measured at n = 16), where h = eta (m / rho)^(1/3)
+ *   is 0.014 at n = 16 and ~0.006 at n = 32; epsilon = 0.005 puts the
+ *   softened support 3 epsilon at the SPH kernel's there (1.94 h), the
+ *   matching Bate & Burkert (1997, MNRAS 288, 1060) ask of softening and
+ *   smoothing.
+ * clustered-box: 32 768 particles, background spacing 1/32; a mean clump
+ *   (mass 0.033, a = 0.02) has a core spacing of 0.0032: epsilon = 0.002
+ *   is 0.6 of it and a tenth of a.  The 64^3 mesh's cells are half the
+ *   background spacing and its split scale r_s = 1.25 / 64 = 0.02 ~ a
+ *   clump radius: the tree (to 4.5 r_s = 0.09) holds the clump cores, the
+ *   mesh their outskirts (cut at 10 a) and the box, so both and their
+ *   hand-over are tested.  t_end 0.2 is ~10 internal crossing times of a
+ *   clump and 0.4 of the background's free-fall time.
+ * cold-collapse: ~32 800 particles fall in at t_ff = pi / (2 sqrt 2) =
+ *   1.11 to a core of ~R N^(-1/3) = 0.03 (Aarseth, Lin & Papaloizou 1988);
+ *   epsilon = 0.01 lies below it, so the particles, not the softening, set
+ *   the bounce.  t_end 3 = 2.7 t_ff covers fall, bounce and re-expansion;
+ *   statistics every 0.002 resolve the bounce (~r_core / v_ff = 0.004). */
+static const char *const plummer_defaults[] = {
+    "Scene:resolution", "40", "PhysicalConstants:G", "1",
+    "Gravity:max_physical_DM_softening", "0.01",
+    "TimeIntegration:time_end", "10", "TimeIntegration:dt_max", "0.05",
+    "Snapshots:basename", "plummer", "Snapshots:delta_time", "1",
+    "Statistics:delta_time", "0.05", "InitialConditions:periodic", "0", NULL};
+static const char *const evrard_defaults[] = {
+    "Scene:resolution", "32", "PhysicalConstants:G", "1",
+    "Gravity:max_physical_baryon_softening", "0.005",
+    "TimeIntegration:time_end", "0.8", "TimeIntegration:dt_max", "1e-2",
+    "Snapshots:basename", "evrard", "Snapshots:delta_time", "0.1",
+    "Statistics:delta_time", "0.01", "InitialConditions:periodic", "0", NULL};
+static const char *const clustered_box_defaults[] = {
+    "Scene:resolution", "32", "PhysicalConstants:G", "1",
+    "Gravity:max_physical_DM_softening", "0.002",
+    "Gravity:mesh_side_length", "64",
+    "TimeIntegration:time_end", "0.2", "TimeIntegration:dt_max", "1e-2",
+    "Snapshots:basename", "clustered_box", "Snapshots:delta_time", "0.05",
+    "Statistics:delta_time", "0.005", "InitialConditions:periodic", "1", NULL};
+static const char *const cold_collapse_defaults[] = {
+    "Scene:resolution", "32", "PhysicalConstants:G", "1",
+    "Gravity:max_physical_DM_softening", "0.01",
+    "TimeIntegration:time_end", "3", "TimeIntegration:dt_max", "1e-2",
+    "Snapshots:basename", "cold_collapse", "Snapshots:delta_time", "0.1",
+    "Statistics:delta_time", "0.002", "InitialConditions:periodic", "0", NULL};
+
 static const struct scene scenes[] = {
     {"uniform", "uniform periodic box with random velocities", 1,
-     uniform_defaults, build_uniform},
+     uniform_defaults, build_uniform, 0},
     {"sod", "3D Sod shock tube (SWIFT's SodShock_3D geometry)", 1, sod_defaults,
-     build_sod},
+     build_sod, 0},
     {"sedov", "3D Sedov-Taylor blast (SWIFT's SedovBlast_3D set-up)", 1,
-     sedov_defaults, build_sedov},
-    {"noh", "3D Noh implosion (Noh 1987)", 1, noh_defaults, build_noh},
+     sedov_defaults, build_sedov, 0},
+    {"noh", "3D Noh implosion (Noh 1987)", 1, noh_defaults, build_noh, 0},
     {"gresho", "Gresho-Chan vortex in a thin slab (Liska & Wendroff 2003)", 1,
-     gresho_defaults, build_gresho},
+     gresho_defaults, build_gresho, 0},
     {"kelvin-helmholtz",
      "smooth Kelvin-Helmholtz shear layers in a thin slab (McNally et al. 2012)",
-     1, kelvin_helmholtz_defaults, build_kelvin_helmholtz},
+     1, kelvin_helmholtz_defaults, build_kelvin_helmholtz, 0},
     {"square", "dense square in pressure equilibrium (Saitoh & Makino 2013)", 1,
-     square_defaults, build_square},
+     square_defaults, build_square, 0},
     {"high-mach-sod", "Sod-geometry tube with Toro's (2009) test 3 states", 1,
-     high_mach_sod_defaults, build_high_mach_sod},
+     high_mach_sod_defaults, build_high_mach_sod, 0},
+    {"plummer", "isolated Plummer sphere in equilibrium, Henon units "
+     "(Aarseth, Henon & Wielen 1974)", 0, plummer_defaults, build_plummer, 1},
+    {"evrard", "adiabatic collapse of a cold gas sphere (Evrard 1988)", 1,
+     evrard_defaults, build_evrard, 1},
+    {"clustered-box", "periodic box of dark matter: background and Plummer "
+     "clumps", 0, clustered_box_defaults, build_clustered_box, 1},
+    {"cold-collapse", "cold uniform sphere collapsing and bouncing (van "
+     "Albada 1982)", 0, cold_collapse_defaults, build_cold_collapse, 1},
 };
 #define SCENE_COUNT ((int)(sizeof scenes / sizeof scenes[0]))
 
 const char *scene_names(void) {
-  return "uniform|sod|sedov|noh|gresho|kelvin-helmholtz|square|high-mach-sod";
+  return "uniform|sod|sedov|noh|gresho|kelvin-helmholtz|square|high-mach-sod|"
+         "plummer|evrard|clustered-box|cold-collapse";
 }
 
 const struct scene *scene_find(const char *name, struct sph_error *e) {

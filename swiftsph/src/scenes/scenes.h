@@ -9,6 +9,7 @@
 #include <stddef.h>
 
 #include "error.h"
+#include "gravity/gpart.h"
 #include "hydro/part.h"
 
 struct params;
@@ -18,6 +19,10 @@ struct scene_particles {
   int periodic;
   size_t count;
   struct part *parts; /* x, v, mass, u, h, id set; malloc'ed */
+  size_t gcount;
+  struct gpart *gparts; /* collisionless particles only (the engine gives
+                           gas its own gparts): x, v_full, mass, id set,
+                           type GPART_DARK_MATTER; malloc'ed */
 };
 
 struct scene {
@@ -28,6 +33,7 @@ struct scene {
   const char *const *defaults;
   int (*build)(const struct params *p, struct scene_particles *out,
                struct sph_error *e);
+  int gravity; /* the scene needs self-gravity */
 };
 
 /* The scene called name, or NULL (then e lists the valid names). */

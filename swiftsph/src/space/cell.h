@@ -1,75 +1,110 @@
 /* cell.h - one cell of swiftsph's adaptive octree.
  *
  * The top level is a uniform grid of cells at least as wide as the largest
- * kernel support, so that every particle's neighbours lie in its own cell or
- * the 26 around it.  A cell with more than Scheduler:cell_split_size
- * particles is split into 8 while its children stay wider than its
- * particles' supports; self and pair tasks then live on the children.  A
- * cell's particles are a contiguous slice of the space's arrays, its
- * children's slices sub-slices of it.
+ * kernel support, so that every gas particle's neighbours lie in its own
+ * cell or the 26 around it.  A cell with more than Scheduler:cell_split_size
+ * particles (gas or gravity) is split into 8.  A cell's particles are
+ * contiguous slices of the space's arrays, its children's slices sub-slices
+ * of it.
  *
- * Top-level cells also own the per-cell tasks of a step (drift, sort, ghost,
- * limiter, kicks, time step), which act on the whole subtree. */
+ * Each physics module has its own part of a cell, with its own particles,
+ * resource (lock) and per-cell tasks, so that hydro and gravity tasks on
+ * one cell run at the same time - they write different fields:
+ * - hydro: the gas slice, the sorts, h_max; hydro's recursion stops where
+ *   the children would be narrower than their particles' supports
+ *   (hydro.split), and its self tasks live on those task leaves;
+ * - gravity: the gpart slice, the multipole and local field tensors
+ *   (gravity/multipole.h); its recursion goes down to the leaves.
+ * Top-level cells own the per-cell tasks of a step (the integrator's drift,
+ * kicks and time step, hydro's sort, ghost and limiter, gravity's multipole,
+ * down and long-range tasks), which act on the whole subtree. */
 #ifndef SWIFTSPH_CELL_H
 #define SWIFTSPH_CELL_H
 
 #include <quicksched.h>
 
+#include "gravity/gpart.h"
 #include "hydro/part.h"
 
 /* The 13 directions of the pair tasks' sorts: the 26 neighbour offsets
  * folded in opposite pairs. */
 #define SORT_DIRECTIONS 13
 
-/* Room for one measured cost per task type (engine/task_types.h). */
-#define CELL_COST_SLOTS 16
-
 struct sort_entry {
   float d; /* position along the direction, relative to the cell's corner */
   int i;   /* index in the cell's slice */
 };
 
-struct cell {
-  double loc[3];   /* lower corner */
-  double width[3]; /* a periodic box need not be a cube: neither are cells */
+struct gravity_tensors; /* gravity/multipole.h */
+
+struct cell_hydro {
   struct part *parts;
   struct xpart *xparts;
   int count;
+  integertime_t ti_end_min;  /* earliest step end of its gas */
+  int split;                 /* hydro's recursion goes on into the progeny */
+  int task_leaf;             /* self tasks live here */
+  float h_max;               /* largest h of its particles */
+  float dx_max_sort;         /* top cells: largest drift since the sort */
+  int sorted;                /* top cells: the sorts exist (since rebuild) */
+  unsigned sort_mask;        /* directions its pair tasks need */
+  struct sort_entry *sort;   /* count entries per direction in sort_mask */
+  qsched_res_t res;
+  /* top cells: hydro's per-cell tasks (-1 when the step has none) */
+  qsched_task_t t_sort, t_ghost, t_limiter;
+};
+
+struct cell_gravity {
+  struct gpart *parts;
+  int count;
+  integertime_t ti_end_min;  /* earliest step end of its gparts */
+  struct gravity_tensors *tensors; /* NULL without gravity */
+  qsched_res_t res;
+  /* top cells: gravity's per-cell tasks (-1 when the step has none) */
+  qsched_task_t t_multipole, t_long_range, t_mesh, t_down;
+};
+
+struct cell {
+  double loc[3];   /* lower corner */
+  double width[3]; /* a periodic box need not be a cube: neither are cells */
   int depth;
   int split;       /* has progeny */
-  int task_leaf;   /* self tasks live here: the finest level of its tasks */
   struct cell *progeny[8];
   struct cell *top;
 
-  float h_max;               /* largest h of its particles */
-  integertime_t ti_end_min;  /* earliest step end of its particles */
+  integertime_t ti_end_min;  /* earliest step end of its particles (gas and
+                                gravity) */
   integertime_t ti_drift;    /* top cells: time the particles are at */
   float dx_max;              /* top cells: largest drift since rebuild */
-  float dx_max_sort;         /* top cells: largest drift since the sort */
-  int sorted;                /* top cells: the sorts exist (since rebuild) */
 
-  unsigned sort_mask;        /* directions its pair tasks need */
-  struct sort_entry *sort;   /* count entries per direction in sort_mask */
-
-  float cost[CELL_COST_SLOTS];       /* measured cost of its per-cell and
-                                       self tasks, by task type */
-  float pair_cost[2][SORT_DIRECTIONS]; /* of its density and force pairs
-                                          (as first cell), by direction */
-  qsched_res_t res;
-  /* top cells: the per-cell tasks (-1 when the physics has none) */
-  qsched_task_t t_drift, t_sort, t_ghost, t_limiter, t_kick2, t_timestep,
-      t_kick1;
+  struct cell_hydro hydro;
+  struct cell_gravity grav;
+  /* top cells: the integrator's per-cell tasks */
+  qsched_task_t t_drift, t_kick2, t_timestep, t_kick1;
 };
 
+/* Whether some particle of c (of any kind; gas; gravity) ends its step
+ * now. */
 static inline int cell_is_active(const struct cell *c, integertime_t now) {
   return c->ti_end_min == now;
+}
+static inline int cell_is_active_hydro(const struct cell *c, integertime_t now) {
+  return c->hydro.ti_end_min == now;
+}
+static inline int cell_is_active_gravity(const struct cell *c,
+                                         integertime_t now) {
+  return c->grav.ti_end_min == now;
 }
 
 /* The sorted entries of direction sid (which must be in c->sort_mask). */
 static inline struct sort_entry *cell_sort(const struct cell *c, int sid) {
-  int slot = __builtin_popcount(c->sort_mask & ((1u << sid) - 1u));
-  return c->sort + (size_t)slot * c->count;
+  int slot = __builtin_popcount(c->hydro.sort_mask & ((1u << sid) - 1u));
+  return c->hydro.sort + (size_t)slot * c->hydro.count;
 }
+
+/* The smallest width of a cell of c's subtree: down to hydro's levels
+ * (hydro_levels != 0) or to the leaves. */
+double cell_smallest_width(const struct cell *c, int hydro_levels);
 
 /* The unit vector of direction sid: offsets (a,b,c) of the 26 neighbours
  * with index (a+1)*9+(b+1)*3+(c+1) < 13. */

@@ -80,7 +80,7 @@ static void cache_fill(struct particle_cache *cache, struct cell *c,
                        const struct sort_entry *order, const double ref[3],
                        float gamma, int from, int to) {
   for (int b = from; b < to; b++) {
-    struct part *p = &c->parts[order ? order[b].i : b];
+    struct part *p = &c->hydro.parts[order ? order[b].i : b];
     cache->x[b] = (float)(p->x[0] - ref[0]);
     cache->y[b] = (float)(p->x[1] - ref[1]);
     cache->z[b] = (float)(p->x[2] - ref[2]);
@@ -133,7 +133,7 @@ static inline void interact_hits(const struct hydro_props *hp, int force,
 
 static int count_active(const struct cell *c, integertime_t now) {
   int n = 0;
-  for (int i = 0; i < c->count; i++) n += is_active(&c->parts[i], now);
+  for (int i = 0; i < c->hydro.count; i++) n += is_active(&c->hydro.parts[i], now);
   return n;
 }
 
@@ -152,15 +152,15 @@ self_loop(const struct hydro_props *hp, struct cell *c, integertime_t now,
   static const float zero[3] = {0, 0, 0};
   const int active = count_active(c, now);
   if (active == 0) return;
-  const int all = sweep_all(active, c->count);
-  cache_fill(cache, c, NULL, c->loc, hp->kernel.gamma, 0, c->count);
-  for (int i = 0; i < c->count; i++) {
+  const int all = sweep_all(active, c->hydro.count);
+  cache_fill(cache, c, NULL, c->loc, hp->kernel.gamma, 0, c->hydro.count);
+  for (int i = 0; i < c->hydro.count; i++) {
     struct part *pi = cache->p[i];
     const int ai = is_active(pi, now);
     if (ai && !force) iact_density(&hp->kernel, 0.f, zero, pi, pi->mass, pi->u, pi->v);
     if (!all && !ai) continue;
     const float xi[3] = {cache->x[i], cache->y[i], cache->z[i]};
-    int n = find_hits(cache, all ? i + 1 : 0, c->count, xi[0], xi[1], xi[2],
+    int n = find_hits(cache, all ? i + 1 : 0, c->hydro.count, xi[0], xi[1], xi[2],
                       cache->H[i]);
     interact_hits(hp, force, cache, n, pi, ai, xi, now, all ? -1 : i,
                   all ? 0 : i);
@@ -187,21 +187,21 @@ sweep_forward(const struct hydro_props *hp, struct cell *ci, struct cell *cj,
   const float gamma = hp->kernel.gamma;
   double ref[3];
   for (int k = 0; k < 3; k++) ref[k] = ci->loc[k] - shift[k];
-  const float reach_max = max_f(gamma * ci->h_max, g->reach_j) + g->margin;
+  const float reach_max = max_f(gamma * ci->hydro.h_max, g->reach_j) + g->margin;
   const float dj_min = (float)(g->sj[0].d + g->offset);
   /* Only the part of cj that the farthest sweeping particle of ci reaches
    * is cached (with few active particles, a thin slab of cj). */
-  int a_far = ci->count - 1;
-  while (a_far >= 0 && !all && !is_active(&ci->parts[g->si[a_far].i], now)) a_far--;
+  int a_far = ci->hydro.count - 1;
+  while (a_far >= 0 && !all && !is_active(&ci->hydro.parts[g->si[a_far].i], now)) a_far--;
   if (a_far < 0) return;
   const float reach_limit = (float)(g->si[a_far].d + reach_max - g->offset);
   int filled = 0;
-  while (filled < cj->count && g->sj[filled].d < reach_limit) filled++;
+  while (filled < cj->hydro.count && g->sj[filled].d < reach_limit) filled++;
   cache_fill(cache, cj, g->sj, ref, gamma, 0, filled);
-  for (int a = ci->count - 1; a >= 0; a--) {
+  for (int a = ci->hydro.count - 1; a >= 0; a--) {
     const float di = g->si[a].d;
     if (di + reach_max < dj_min) break;
-    struct part *pi = &ci->parts[g->si[a].i];
+    struct part *pi = &ci->hydro.parts[g->si[a].i];
     const int ai = is_active(pi, now);
     if (!ai && !(all && cj_active)) continue;
     const float Hi = gamma * pi->h;
@@ -224,22 +224,22 @@ sweep_backward(const struct hydro_props *hp, struct cell *ci, struct cell *cj,
                const struct pair_geometry *g, const double shift[3],
                integertime_t now, int force, struct particle_cache *cache) {
   const float gamma = hp->kernel.gamma;
-  const int ni = ci->count;
-  const float reach_max = max_f(gamma * cj->h_max, g->reach_i) + g->margin;
+  const int ni = ci->hydro.count;
+  const float reach_max = max_f(gamma * cj->hydro.h_max, g->reach_i) + g->margin;
   const float di_max = g->si[ni - 1].d;
   /* Only the part of ci that the nearest active particle of cj reaches is
    * cached. */
   int b_near = 0;
-  while (b_near < cj->count && !is_active(&cj->parts[g->sj[b_near].i], now)) b_near++;
-  if (b_near == cj->count) return;
+  while (b_near < cj->hydro.count && !is_active(&cj->hydro.parts[g->sj[b_near].i], now)) b_near++;
+  if (b_near == cj->hydro.count) return;
   const float reach_limit = (float)(g->sj[b_near].d + g->offset) - reach_max;
   int first = ni;
   while (first > 0 && g->si[first - 1].d > reach_limit) first--;
   cache_fill(cache, ci, g->si, ci->loc, gamma, first, ni);
-  for (int b = 0; b < cj->count; b++) {
+  for (int b = 0; b < cj->hydro.count; b++) {
     const float dj = (float)(g->sj[b].d + g->offset);
     if (dj - reach_max > di_max) break;
-    struct part *pj = &cj->parts[g->sj[b].i];
+    struct part *pj = &cj->hydro.parts[g->sj[b].i];
     if (!is_active(pj, now)) continue;
     const float Hj = gamma * pj->h;
     const float d_limit = dj - (max_f(Hj, g->reach_i) + g->margin);
@@ -261,8 +261,8 @@ static inline __attribute__((always_inline)) void
 pair_loop(const struct hydro_props *hp, struct cell *ci, struct cell *cj,
           int sid, const double shift[3], integertime_t now, int force,
           struct particle_cache *cache) {
-  if (ci->count == 0 || cj->count == 0) return;
-  if (!cell_is_active(ci, now) && !cell_is_active(cj, now)) return;
+  if (ci->hydro.count == 0 || cj->hydro.count == 0) return;
+  if (!cell_is_active_hydro(ci, now) && !cell_is_active_hydro(cj, now)) return;
   const int active_i = count_active(ci, now), active_j = count_active(cj, now);
   const float gamma = hp->kernel.gamma;
   float axis[3];
@@ -272,12 +272,12 @@ pair_loop(const struct hydro_props *hp, struct cell *ci, struct cell *cj,
    * gathers - forward, cj's active particles; backward, never (the
    * inactive particles of ci do not gather). */
   struct pair_geometry g = {cell_sort(ci, sid), cell_sort(cj, sid), 0,
-                            ci->top->dx_max_sort + cj->top->dx_max_sort,
-                            force ? gamma * ci->h_max : 0.f,
-                            force || active_j ? gamma * cj->h_max : 0.f};
+                            ci->top->hydro.dx_max_sort + cj->top->hydro.dx_max_sort,
+                            force ? gamma * ci->hydro.h_max : 0.f,
+                            force || active_j ? gamma * cj->hydro.h_max : 0.f};
   for (int k = 0; k < 3; k++)
     g.offset += (cj->loc[k] + shift[k] - ci->loc[k]) * axis[k];
-  const int all = sweep_all(active_i + active_j, ci->count + cj->count);
+  const int all = sweep_all(active_i + active_j, ci->hydro.count + cj->hydro.count);
   sweep_forward(hp, ci, cj, &g, shift, now, force, all, active_j > 0, cache);
   if (!all && active_j > 0)
     sweep_backward(hp, ci, cj, &g, shift, now, force, cache);
@@ -331,14 +331,14 @@ static int list_push(struct neighbour_list *l, struct neighbour n) {
 int interact_collect_neighbours(const struct cell *c, const double x[3],
                                 const double shift[3], float R,
                                 struct neighbour_list *l) {
-  if (c->count == 0 || box_distance2(c, x, shift) > (double)R * R) return 0;
-  if (c->split) {
+  if (c->hydro.count == 0 || box_distance2(c, x, shift) > (double)R * R) return 0;
+  if (c->hydro.split) {
     for (int k = 0; k < 8; k++)
       if (interact_collect_neighbours(c->progeny[k], x, shift, R, l)) return -1;
     return 0;
   }
-  for (int j = 0; j < c->count; j++) {
-    const struct part *pj = &c->parts[j];
+  for (int j = 0; j < c->hydro.count; j++) {
+    const struct part *pj = &c->hydro.parts[j];
     struct neighbour n;
     for (int k = 0; k < 3; k++) {
       n.dx[k] = (float)(x[k] - (pj->x[k] + shift[k]));

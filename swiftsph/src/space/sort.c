@@ -66,36 +66,29 @@ static void cell_sort_direction(struct cell *c, int sid) {
   float axis[3];
   sort_direction(sid, axis);
   struct sort_entry *s = cell_sort(c, sid);
-  for (int i = 0; i < c->count; i++) {
-    const double *x = c->parts[i].x;
+  for (int i = 0; i < c->hydro.count; i++) {
+    const double *x = c->hydro.parts[i].x;
     s[i].d = (float)((x[0] - c->loc[0]) * axis[0] +
                      (x[1] - c->loc[1]) * axis[1] +
                      (x[2] - c->loc[2]) * axis[2]);
     s[i].i = i;
   }
-  quicksort(s, c->count);
+  quicksort(s, c->hydro.count);
 }
 
 static void cell_sort_subtree(struct cell *c) {
   for (int sid = 0; sid < SORT_DIRECTIONS; sid++)
-    if (c->sort_mask & (1u << sid)) cell_sort_direction(c, sid);
-  if (c->split)
+    if (c->hydro.sort_mask & (1u << sid)) cell_sort_direction(c, sid);
+  if (c->hydro.split)
     for (int k = 0; k < 8; k++)
       if (c->progeny[k]) cell_sort_subtree(c->progeny[k]);
 }
 
-static double smallest_width(const struct cell *c) {
-  double w = fmin(c->width[0], fmin(c->width[1], c->width[2]));
-  if (c->split)
-    for (int k = 0; k < 8; k++) w = fmin(w, smallest_width(c->progeny[k]));
-  return w;
-}
-
 void cell_sort_top(struct cell *T) {
-  if (T->sorted && T->dx_max_sort <= 0.1 * smallest_width(T)) return;
+  if (T->hydro.sorted && T->hydro.dx_max_sort <= 0.1 * cell_smallest_width(T, 1)) return;
   cell_sort_subtree(T);
-  for (int i = 0; i < T->count; i++)
-    for (int k = 0; k < 3; k++) T->xparts[i].x_diff_sort[k] = 0;
-  T->dx_max_sort = 0;
-  T->sorted = 1;
+  for (int i = 0; i < T->hydro.count; i++)
+    for (int k = 0; k < 3; k++) T->hydro.xparts[i].x_diff_sort[k] = 0;
+  T->hydro.dx_max_sort = 0;
+  T->hydro.sorted = 1;
 }

@@ -38,8 +38,8 @@ static struct cell *new_cell(struct space *s) {
 
 static void free_sorts(struct cell *c, void *ctx) {
   (void)ctx;
-  free(c->sort);
-  c->sort = NULL;
+  free(c->hydro.sort);
+  c->hydro.sort = NULL;
 }
 
 void space_free_cells(struct space *s) {
@@ -80,26 +80,33 @@ struct cell *space_top_neighbour(const struct space *s, int i, int j, int k,
   return cj;
 }
 
+static void wrap_position(const struct space *s, double *x) {
+  for (int d = 0; d < 3; d++) {
+    double rel = x[d] - s->origin[d];
+    if (rel < 0 || rel >= s->dim[d]) {
+      rel -= floor(rel / s->dim[d]) * s->dim[d];
+      if (rel >= s->dim[d]) rel = 0; /* -tiny wraps to dim: round */
+      x[d] = s->origin[d] + rel;
+    }
+  }
+}
+
+static void extend_bounds(const double *x, double lo[3], double hi[3]) {
+  for (int d = 0; d < 3; d++) {
+    lo[d] = fmin(lo[d], x[d]);
+    hi[d] = fmax(hi[d], x[d]);
+  }
+}
+
 static void wrap_or_bound(struct space *s) {
   if (s->periodic) {
-    for (size_t p = 0; p < s->nr_parts; p++)
-      for (int d = 0; d < 3; d++) {
-        double *x = &s->parts[p].x[d];
-        double rel = *x - s->origin[d];
-        if (rel < 0 || rel >= s->dim[d]) {
-          rel -= floor(rel / s->dim[d]) * s->dim[d];
-          if (rel >= s->dim[d]) rel = 0; /* -tiny wraps to dim: round */
-          *x = s->origin[d] + rel;
-        }
-      }
+    for (size_t p = 0; p < s->nr_parts; p++) wrap_position(s, s->parts[p].x);
+    for (size_t g = 0; g < s->nr_gparts; g++) wrap_position(s, s->gparts[g].x);
     return;
   }
   double lo[3] = {DBL_MAX, DBL_MAX, DBL_MAX}, hi[3] = {-DBL_MAX, -DBL_MAX, -DBL_MAX};
-  for (size_t p = 0; p < s->nr_parts; p++)
-    for (int d = 0; d < 3; d++) {
-      lo[d] = fmin(lo[d], s->parts[p].x[d]);
-      hi[d] = fmax(hi[d], s->parts[p].x[d]);
-    }
+  for (size_t p = 0; p < s->nr_parts; p++) extend_bounds(s->parts[p].x, lo, hi);
+  for (size_t g = 0; g < s->nr_gparts; g++) extend_bounds(s->gparts[g].x, lo, hi);
   for (int d = 0; d < 3; d++) {
     double extent = fmax(hi[d] - lo[d], 1e-10 * (fabs(lo[d]) + 1));
     s->origin[d] = lo[d] - 1e-6 * extent;
@@ -130,38 +137,54 @@ static int choose_top_grid(struct space *s, struct sph_error *e) {
   return 0;
 }
 
-/* Reorders parts/xparts [0, n) by key (0 .. nr_keys-1), returning the start
- * of each key's run in first[0 .. nr_keys] (first[nr_keys] = n). */
-static int counting_sort(struct part *parts, struct xpart *xparts, size_t n,
-                         const int *key, int nr_keys, size_t *first) {
-  struct part *p_tmp = malloc(n * sizeof *p_tmp);
-  struct xpart *xp_tmp = malloc(n * sizeof *xp_tmp);
-  if (!p_tmp || !xp_tmp) {
-    free(p_tmp);
-    free(xp_tmp);
+/* Reorders the n elements of `size` bytes at base by key (0 .. nr_keys-1),
+ * stably, returning the start of each key's run in first[0 .. nr_keys]
+ * (first[nr_keys] = n).  Stability is what keeps the gas and its gparts
+ * in step: a gas particle and its gpart have the same position, hence the
+ * same keys at every level, so after the same sorts the k-th gas gpart is
+ * still the k-th gas particle's (repair_links). */
+static int counting_sort(void *base, size_t size, size_t n, const int *key,
+                         int nr_keys, size_t *first) {
+  memset(first, 0, (nr_keys + 1) * sizeof *first);
+  if (n == 0) return 0;
+  char *tmp = malloc(n * size);
+  size_t *next = malloc(nr_keys * sizeof *next);
+  if (!tmp || !next) {
+    free(tmp);
+    free(next);
     return -1;
   }
-  memset(first, 0, (nr_keys + 1) * sizeof *first);
   for (size_t i = 0; i < n; i++) first[key[i] + 1]++;
   for (int k = 0; k < nr_keys; k++) first[k + 1] += first[k];
-  size_t *next = malloc(nr_keys * sizeof *next);
-  if (!next) {
-    free(p_tmp);
-    free(xp_tmp);
-    return -1;
-  }
   memcpy(next, first, nr_keys * sizeof *next);
-  for (size_t i = 0; i < n; i++) {
-    size_t to = next[key[i]]++;
-    p_tmp[to] = parts[i];
-    xp_tmp[to] = xparts[i];
-  }
-  memcpy(parts, p_tmp, n * sizeof *parts);
-  memcpy(xparts, xp_tmp, n * sizeof *xparts);
+  for (size_t i = 0; i < n; i++)
+    memcpy(tmp + next[key[i]]++ * size, (char *)base + i * size, size);
+  memcpy(base, tmp, n * size);
   free(next);
-  free(p_tmp);
-  free(xp_tmp);
+  free(tmp);
   return 0;
+}
+
+/* The gas (parts and xparts by the same keys) and the gparts of one slice
+ * sorted by key; first/gfirst get each key's start. */
+static int sort_slices(struct part *parts, struct xpart *xparts, size_t n,
+                       const int *key, size_t *first, struct gpart *gparts,
+                       size_t gn, const int *gkey, size_t *gfirst, int nr_keys) {
+  return counting_sort(parts, sizeof *parts, n, key, nr_keys, first) ||
+         counting_sort(xparts, sizeof *xparts, n, key, nr_keys, first) ||
+         counting_sort(gparts, sizeof *gparts, gn, gkey, nr_keys, gfirst);
+}
+
+/* After the sorts: the k-th gas gpart belongs to the k-th gas particle
+ * (see counting_sort). */
+static void repair_links(struct space *s) {
+  long long k = 0;
+  for (size_t g = 0; g < s->nr_gparts; g++) {
+    if (s->gparts[g].type != GPART_GAS) continue;
+    s->gparts[g].part = k;
+    s->xparts[k].gpart = (long long)g;
+    k++;
+  }
 }
 
 static int grid_index(const struct space *s, const double *x, const double *w) {
@@ -174,27 +197,47 @@ static int grid_index(const struct space *s, const double *x, const double *w) {
   return (idx[0] * s->cdim[1] + idx[1]) * s->cdim[2] + idx[2];
 }
 
-static int cell_split(struct space *s, struct cell *c) {
-  c->h_max = max_h(c->parts, c->count);
-  double child_w_min = 0.5 * fmin(c->width[0], fmin(c->width[1], c->width[2]));
-  int can_split = c->count > s->split_size && c->depth < MAX_DEPTH &&
-                  child_w_min >= SPACE_REBUILD_MARGIN * s->kernel_gamma * c->h_max;
-  if (!can_split) return 0;
-
-  int *key = malloc(c->count * sizeof *key);
-  size_t first[9];
-  if (!key) return -1;
-  for (int i = 0; i < c->count; i++) {
-    const double *x = c->parts[i].x;
+/* Octant keys (bit 4 >> d set in the upper half of axis d) of n positions
+ * at stride bytes from x0. */
+static void octant_keys(const struct cell *c, const char *x0, size_t stride,
+                        int n, int *key) {
+  for (int i = 0; i < n; i++) {
+    const double *x = (const double *)(x0 + i * stride);
     key[i] = 0;
     for (int d = 0; d < 3; d++)
       if (x[d] >= c->loc[d] + 0.5 * c->width[d]) key[i] |= 4 >> d;
   }
-  int rc = counting_sort(c->parts, c->xparts, c->count, key, 8, first);
-  free(key);
-  if (rc) return -1;
+}
 
+static int sort_into_octants(struct cell *c, size_t first[9], size_t gfirst[9]) {
+  const int n = c->hydro.count, gn = c->grav.count;
+  int *key = malloc((size_t)(n + gn + 1) * sizeof *key);
+  if (!key) return -1;
+  if (n)
+    octant_keys(c, (const char *)c->hydro.parts[0].x, sizeof(struct part), n,
+                key);
+  if (gn)
+    octant_keys(c, (const char *)c->grav.parts[0].x, sizeof(struct gpart), gn,
+                key + n);
+  int rc = sort_slices(c->hydro.parts, c->hydro.xparts, n, key, first,
+                       c->grav.parts, gn, key + n, gfirst, 8);
+  free(key);
+  return rc;
+}
+
+/* Splits c while hydro or gravity wants it (see the file's comment). */
+static int cell_split(struct space *s, struct cell *c) {
+  c->hydro.h_max = max_h(c->hydro.parts, c->hydro.count);
+  double child_w_min = 0.5 * fmin(c->width[0], fmin(c->width[1], c->width[2]));
+  int hydro_split = c->hydro.count > s->split_size && c->depth < MAX_DEPTH &&
+                    child_w_min >= SPACE_REBUILD_MARGIN * s->kernel_gamma * c->hydro.h_max;
+  int gravity_split = c->grav.count > s->split_size && c->depth < MAX_DEPTH;
+  if (!hydro_split && !gravity_split) return 0;
+
+  size_t first[9], gfirst[9] = {0};
+  if (sort_into_octants(c, first, gfirst)) return -1;
   c->split = 1;
+  c->hydro.split = hydro_split;
   for (int k = 0; k < 8; k++) {
     struct cell *child = new_cell(s);
     if (!child) return -1;
@@ -202,9 +245,12 @@ static int cell_split(struct space *s, struct cell *c) {
       child->width[d] = 0.5 * c->width[d];
       child->loc[d] = c->loc[d] + ((k & (4 >> d)) ? child->width[d] : 0);
     }
-    child->parts = c->parts + first[k];
-    child->xparts = c->xparts + first[k];
-    child->count = (int)(first[k + 1] - first[k]);
+    /* a run without gas (or gravity) has NULL arrays: no offsets there */
+    child->hydro.parts = c->hydro.parts ? c->hydro.parts + first[k] : NULL;
+    child->hydro.xparts = c->hydro.xparts ? c->hydro.xparts + first[k] : NULL;
+    child->hydro.count = (int)(first[k + 1] - first[k]);
+    child->grav.parts = c->grav.parts ? c->grav.parts + gfirst[k] : NULL;
+    child->grav.count = (int)(gfirst[k + 1] - gfirst[k]);
     child->depth = c->depth + 1;
     child->top = c->top;
     if (child->depth > s->max_depth) s->max_depth = child->depth;
@@ -217,14 +263,19 @@ static int cell_split(struct space *s, struct cell *c) {
 static int build_top_cells(struct space *s) {
   s->nr_top = s->cdim[0] * s->cdim[1] * s->cdim[2];
   s->top = calloc(s->nr_top, sizeof *s->top);
-  int *key = malloc((s->nr_parts ? s->nr_parts : 1) * sizeof *key);
+  int *key = malloc((s->nr_parts + s->nr_gparts + 1) * sizeof *key);
   size_t *first = malloc((s->nr_top + 1) * sizeof *first);
+  size_t *gfirst = calloc(s->nr_top + 1, sizeof *gfirst);
   int rc = -1;
-  if (!s->top || !key || !first) goto out;
+  if (!s->top || !key || !first || !gfirst) goto out;
   double w[3];
   for (int d = 0; d < 3; d++) w[d] = s->dim[d] / s->cdim[d];
+  int *gkey = key + s->nr_parts;
   for (size_t p = 0; p < s->nr_parts; p++) key[p] = grid_index(s, s->parts[p].x, w);
-  if (counting_sort(s->parts, s->xparts, s->nr_parts, key, s->nr_top, first)) goto out;
+  for (size_t g = 0; g < s->nr_gparts; g++) gkey[g] = grid_index(s, s->gparts[g].x, w);
+  if (sort_slices(s->parts, s->xparts, s->nr_parts, key, first, s->gparts,
+                  s->nr_gparts, gkey, gfirst, s->nr_top))
+    goto out;
   for (int i = 0; i < s->cdim[0]; i++)
     for (int j = 0; j < s->cdim[1]; j++)
       for (int k = 0; k < s->cdim[2]; k++) {
@@ -235,15 +286,18 @@ static int build_top_cells(struct space *s) {
           c->width[d] = w[d];
           c->loc[d] = s->origin[d] + ijk[d] * w[d];
         }
-        c->parts = s->parts + first[id];
-        c->xparts = s->xparts + first[id];
-        c->count = (int)(first[id + 1] - first[id]);
+        c->hydro.parts = s->parts ? s->parts + first[id] : NULL;
+        c->hydro.xparts = s->xparts ? s->xparts + first[id] : NULL;
+        c->hydro.count = (int)(first[id + 1] - first[id]);
+        c->grav.parts = s->gparts ? s->gparts + gfirst[id] : NULL;
+        c->grav.count = (int)(gfirst[id + 1] - gfirst[id]);
         c->top = c;
       }
   rc = 0;
 out:
   free(key);
   free(first);
+  free(gfirst);
   return rc;
 }
 
@@ -257,54 +311,76 @@ int space_rebuild(struct space *s, struct sph_error *e) {
   for (int i = 0; i < s->nr_top; i++)
     if (cell_split(s, &s->top[i]))
       return sph_fail(e, "out of memory splitting cells");
+  repair_links(s);
   for (size_t p = 0; p < s->nr_parts; p++) {
     memset(s->xparts[p].x_diff_rebuild, 0, sizeof s->xparts[p].x_diff_rebuild);
     memset(s->xparts[p].x_diff_sort, 0, sizeof s->xparts[p].x_diff_sort);
   }
+  for (size_t g = 0; g < s->nr_gparts; g++)
+    memset(s->gparts[g].x_diff_rebuild, 0, sizeof s->gparts[g].x_diff_rebuild);
   return 0;
 }
 
 integertime_t cell_update_ti_end_min(struct cell *c) {
-  integertime_t m = INT64_MAX;
+  integertime_t hydro = INT64_MAX, grav = INT64_MAX;
   if (c->split) {
     for (int k = 0; k < 8; k++) {
-      integertime_t mk = cell_update_ti_end_min(c->progeny[k]);
-      m = mk < m ? mk : m;
+      struct cell *child = c->progeny[k];
+      cell_update_ti_end_min(child);
+      hydro = child->hydro.ti_end_min < hydro ? child->hydro.ti_end_min : hydro;
+      grav = child->grav.ti_end_min < grav ? child->grav.ti_end_min : grav;
     }
   } else {
-    for (int i = 0; i < c->count; i++)
-      m = c->parts[i].ti_end < m ? c->parts[i].ti_end : m;
+    for (int i = 0; i < c->hydro.count; i++)
+      hydro = c->hydro.parts[i].ti_end < hydro ? c->hydro.parts[i].ti_end : hydro;
+    for (int i = 0; i < c->grav.count; i++)
+      grav = c->grav.parts[i].ti_end < grav ? c->grav.parts[i].ti_end : grav;
   }
-  c->ti_end_min = m;
-  return m;
+  c->hydro.ti_end_min = hydro;
+  c->grav.ti_end_min = grav;
+  c->ti_end_min = hydro < grav ? hydro : grav;
+  return c->ti_end_min;
 }
 
 float cell_update_h_max(struct cell *c) {
   if (c->split) {
-    c->h_max = 0;
+    c->hydro.h_max = 0;
     for (int k = 0; k < 8; k++)
-      c->h_max = fmaxf(c->h_max, cell_update_h_max(c->progeny[k]));
+      c->hydro.h_max = fmaxf(c->hydro.h_max, cell_update_h_max(c->progeny[k]));
   } else {
-    c->h_max = max_h(c->parts, c->count);
+    c->hydro.h_max = max_h(c->hydro.parts, c->hydro.count);
   }
-  return c->h_max;
+  return c->hydro.h_max;
+}
+
+double cell_smallest_width(const struct cell *c, int hydro_levels) {
+  double w = fmin(c->width[0], fmin(c->width[1], c->width[2]));
+  if (hydro_levels ? c->hydro.split : c->split)
+    for (int k = 0; k < 8; k++)
+      w = fmin(w, cell_smallest_width(c->progeny[k], hydro_levels));
+  return w;
 }
 
 static int leaf_violates(const struct cell *c, float gamma, float dx_max) {
-  if (!c->task_leaf) {
-    if (c->split)
+  if (!c->hydro.task_leaf) {
+    if (c->hydro.split)
       for (int k = 0; k < 8; k++)
         if (leaf_violates(c->progeny[k], gamma, dx_max)) return 1;
     return 0;
   }
   double w = fmin(c->width[0], fmin(c->width[1], c->width[2]));
-  return gamma * c->h_max + 2 * dx_max > w;
+  return gamma * c->hydro.h_max + 2 * dx_max > w;
 }
 
 int space_needs_rebuild(const struct space *s) {
   float dx_max = 0;
   for (int i = 0; i < s->nr_top; i++) dx_max = fmaxf(dx_max, s->top[i].dx_max);
-  for (int i = 0; i < s->nr_top; i++)
-    if (leaf_violates(&s->top[i], s->kernel_gamma, dx_max)) return 1;
+  for (int i = 0; i < s->nr_top; i++) {
+    const struct cell *T = &s->top[i];
+    if (leaf_violates(T, s->kernel_gamma, dx_max)) return 1;
+    if (T->grav.count &&
+        T->dx_max > SPACE_GRAVITY_REBUILD_DRIFT * cell_smallest_width(T, 0))
+      return 1;
+  }
   return 0;
 }

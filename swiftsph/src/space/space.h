@@ -16,9 +16,13 @@ struct space {
   double dim[3];      /* box size; for open boxes the particles' extent */
   double origin[3];   /* lower corner of the box */
   int periodic;
-  struct part *parts;
+  struct part *parts;     /* gas (NULL in a gravity-only run) */
   struct xpart *xparts;
   size_t nr_parts;
+  struct gpart *gparts;   /* every massive particle when gravity is on:
+                             one per gas particle (gpart.part links it)
+                             and the dark matter (NULL without gravity) */
+  size_t nr_gparts;
 
   int split_size;     /* Scheduler:cell_split_size */
   int max_top_cells;  /* Scheduler:max_top_level_cells, per side */
@@ -37,6 +41,13 @@ struct space {
 #define SPACE_REBUILD_MARGIN 1.1
 #define SPACE_MIN_PERIODIC_CELLS 3
 
+/* Gravity's tree is rebuilt once a top cell's particles have drifted more
+ * than this fraction of its smallest leaf: the multipoles follow the
+ * particles (they are made from them every step), so the forces stay right
+ * after any drift, but the cells' r_max grow and the walk opens more
+ * cells. */
+#define SPACE_GRAVITY_REBUILD_DRIFT 0.5
+
 /* Sorts the particles into cells (reordering parts and xparts), wrapping
  * positions into a periodic box first.  Fails (with a message naming the
  * smoothing length) when a periodic box is too small for 3 cells of the
@@ -45,7 +56,8 @@ int space_rebuild(struct space *s, struct sph_error *e);
 
 /* Whether the cells must be rebuilt before the next step: some particle's
  * support plus the largest drifts since the rebuild exceeds the width of the
- * cells its tasks live on. */
+ * cells its tasks live on, or gravity particles drifted too far
+ * (SPACE_GRAVITY_REBUILD_DRIFT). */
 int space_needs_rebuild(const struct space *s);
 
 /* Recomputes h_max of c and every cell below from the particles' h: the

@@ -1,0 +1,322 @@
+/* gravity_tasks.c - the tree walks of the fast multipole method.
+ *
+ * Why and the order of the tasks: gravity_tasks.h.  How: every cell's
+ * struct gravity_tensors (multipole.h) holds its multipole, built
+ * bottom-up by gravity_multipoles_build, and its local field, filled by
+ * M2L in the self, pair and long-range walks and emptied by gravity_down.
+ * The walks recurse over pairs of cells (Dehnen 2002's dual tree walk): a
+ * pair that passes the opening criterion interacts through one M2L, for
+ * both sides when both are active (mutual, so momentum is conserved);
+ * otherwise the larger cell is opened, and two leaves interact directly
+ * (grav_p2p.c).  Recursion happens per cell pair, never per particle.
+ * A cell's activity is its tensors' nr_active, counted from the gparts by
+ * gravity_multipoles_build, so the walks agree with the particles' time
+ * steps whatever state the cells' ti_end_min are in. */
+#include "gravity/gravity_tasks.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+
+#include "gravity/softening.h"
+
+/* What a walk below one task needs. */
+struct walk {
+  const struct gravity_props *gp;
+  double shift[3];     /* added to the second cell's positions */
+  double r_s;          /* > 0: truncated kernels (periodic box) */
+  integertime_t now;
+};
+
+static void walk_init(struct walk *w, const struct gravity_props *gp,
+                      const double shift[3], integertime_t now) {
+  w->gp = gp;
+  for (int k = 0; k < 3; k++) w->shift[k] = shift ? shift[k] : 0.0;
+  w->r_s = gp->periodic ? gp->r_s : 0.0;
+  w->now = now;
+}
+
+/* ---- tensors' storage ---- */
+
+static int subtree_size(const struct cell *c) {
+  int n = 1;
+  if (c->split)
+    for (int k = 0; k < 8; k++)
+      if (c->progeny[k]) n += subtree_size(c->progeny[k]);
+  return n;
+}
+
+/* Pre-order, so the top cell's tensors are the start of the block. */
+static struct gravity_tensors *assign_tensors(struct cell *c,
+                                              struct gravity_tensors *next) {
+  c->grav.tensors = next++;
+  if (c->split)
+    for (int k = 0; k < 8; k++)
+      if (c->progeny[k]) next = assign_tensors(c->progeny[k], next);
+  return next;
+}
+
+static void clear_tensors(struct cell *c) {
+  c->grav.tensors = NULL;
+  if (c->split)
+    for (int k = 0; k < 8; k++)
+      if (c->progeny[k]) clear_tensors(c->progeny[k]);
+}
+
+int gravity_tensors_alloc(struct space *s, struct sph_error *e) {
+  for (int t = 0; t < s->nr_top; t++) {
+    const int n = subtree_size(&s->top[t]);
+    struct gravity_tensors *block = calloc((size_t)n, sizeof *block);
+    if (!block) {
+      gravity_tensors_free(s);
+      return sph_fail(e, "gravity: out of memory for the multipoles of %d cells",
+                      n);
+    }
+    assign_tensors(&s->top[t], block);
+  }
+  return 0;
+}
+
+void gravity_tensors_free(struct space *s) {
+  for (int t = 0; t < s->nr_top; t++) {
+    free(s->top[t].grav.tensors);
+    clear_tensors(&s->top[t]);
+  }
+}
+
+/* ---- multipoles ---- */
+
+static void cell_centre(const struct cell *c, double centre[3]) {
+  for (int k = 0; k < 3; k++) centre[k] = c->loc[k] + 0.5 * c->width[k];
+}
+
+/* The leaf's part of the reset: the active gparts' accumulators. */
+static void reset_active_gparts(struct cell *c, integertime_t now) {
+  struct gravity_tensors *t = c->grav.tensors;
+  for (int i = 0; i < c->grav.count; i++) {
+    struct gpart *g = &c->grav.parts[i];
+    if (!gpart_is_active(g, now)) continue;
+    const float a = sqrtf(g->a_grav[0] * g->a_grav[0] +
+                          g->a_grav[1] * g->a_grav[1] +
+                          g->a_grav[2] * g->a_grav[2]);
+    g->a_grav_prev = a;
+    g->a_grav[0] = g->a_grav[1] = g->a_grav[2] = 0.f;
+    g->potential = 0.f;
+    t->nr_active++;
+    t->a_prev_min = a < t->a_prev_min ? a : t->a_prev_min;
+  }
+}
+
+static void build_cell(struct cell *c, integertime_t now) {
+  struct gravity_tensors *t = c->grav.tensors;
+  double centre[3];
+  cell_centre(c, centre);
+  t->l.touched = 0;
+  t->nr_active = 0;
+  t->a_prev_min = FLT_MAX;
+  if (!c->split) {
+    reset_active_gparts(c, now);
+    gravity_p2m(&t->m, c->grav.parts, c->grav.count, centre);
+    return;
+  }
+  const struct gravity_multipole *children[8];
+  int n = 0;
+  for (int k = 0; k < 8; k++) {
+    struct cell *p = c->progeny[k];
+    if (!p) continue;
+    build_cell(p, now);
+    const struct gravity_tensors *pt = p->grav.tensors;
+    children[n++] = &pt->m;
+    t->nr_active += pt->nr_active;
+    t->a_prev_min = pt->a_prev_min < t->a_prev_min ? pt->a_prev_min : t->a_prev_min;
+  }
+  gravity_m2m(&t->m, children, n, centre);
+  /* The children's bound is loose; the exact r_max opens fewer cells. */
+  if (t->m.M[0] > 0.0)
+    t->m.r_max = gravity_r_max(t->m.com, c->grav.parts, c->grav.count);
+}
+
+void gravity_multipoles_build(const struct gravity_props *gp, struct cell *T,
+                              integertime_t now) {
+  (void)gp; /* the multipoles need no constant; kept for the task's form */
+  build_cell(T, now);
+}
+
+/* ---- the walks ---- */
+
+/* R = com_i - (com_j + shift) and its square. */
+static double separation(const struct gravity_tensors *ti,
+                         const struct gravity_tensors *tj,
+                         const double shift[3], double R[3]) {
+  for (int k = 0; k < 3; k++) R[k] = ti->m.com[k] - tj->m.com[k] - shift[k];
+  return R[0] * R[0] + R[1] * R[1] + R[2] * R[2];
+}
+
+/* Periodic box: every particle pair of the two cells is beyond the
+ * tree's reach r_cut_max r_s (the mesh alone covers them). */
+static int beyond_cut(const struct gravity_props *gp,
+                      const struct gravity_tensors *ti,
+                      const struct gravity_tensors *tj, double r2) {
+  if (!gp->periodic) return 0;
+  const double gap = sqrt(r2) - ti->m.r_max - tj->m.r_max;
+  return gap > gp->r_cut_max * gp->r_s;
+}
+
+static void walk_pair(const struct walk *w, struct cell *ci, struct cell *cj);
+
+/* Opens the larger cell by r_max (the one that can be split). */
+static void walk_open(const struct walk *w, struct cell *ci, struct cell *cj) {
+  const int open_i = ci->split && (!cj->split || ci->grav.tensors->m.r_max >=
+                                                     cj->grav.tensors->m.r_max);
+  for (int k = 0; k < 8; k++) {
+    struct cell *p = open_i ? ci->progeny[k] : cj->progeny[k];
+    if (!p) continue;
+    if (open_i)
+      walk_pair(w, p, cj);
+    else
+      walk_pair(w, ci, p);
+  }
+}
+
+static void walk_pair(const struct walk *w, struct cell *ci, struct cell *cj) {
+  struct gravity_tensors *ti = ci->grav.tensors, *tj = cj->grav.tensors;
+  if (!ci->grav.count || !cj->grav.count) return;
+  if (!ti->nr_active && !tj->nr_active) return;
+  double R[3];
+  const double r2 = separation(ti, tj, w->shift, R);
+  if (beyond_cut(w->gp, ti, tj, r2)) return;
+  if (gravity_mac_accept(w->gp, ti, tj, r2)) {
+    gravity_m2l_mutual(ti->nr_active ? &ti->l : NULL, &ti->m,
+                       tj->nr_active ? &tj->l : NULL, &tj->m, R, w->r_s);
+    return;
+  }
+  if (ci->split || cj->split) {
+    walk_open(w, ci, cj);
+    return;
+  }
+  gravity_p2p_pair(w->gp->G, w->r_s, ci->grav.parts, ci->grav.count,
+                   cj->grav.parts, cj->grav.count, w->shift, w->now);
+}
+
+static void walk_self(const struct walk *w, struct cell *c) {
+  if (!c->grav.count || !c->grav.tensors->nr_active) return;
+  if (!c->split) {
+    gravity_p2p_self(w->gp->G, w->r_s, c->grav.parts, c->grav.count, w->now);
+    return;
+  }
+  for (int k = 0; k < 8; k++) {
+    if (!c->progeny[k]) continue;
+    walk_self(w, c->progeny[k]);
+    for (int l = k + 1; l < 8; l++)
+      if (c->progeny[l]) walk_pair(w, c->progeny[k], c->progeny[l]);
+  }
+}
+
+void gravity_self(const struct gravity_props *gp, struct cell *c,
+                  integertime_t now) {
+  struct walk w;
+  walk_init(&w, gp, NULL, now);
+  walk_self(&w, c);
+}
+
+void gravity_pair(const struct gravity_props *gp, struct cell *ci,
+                  struct cell *cj, const double shift[3], integertime_t now) {
+  struct walk w;
+  walk_init(&w, gp, shift, now);
+  walk_pair(&w, ci, cj);
+}
+
+/* ---- top-level pairs ---- */
+
+/* The periodic image of cj nearest ci, by the cells' centres (symmetric:
+ * round(-x) = -round(x)). */
+static void nearest_image_shift(const struct space *s, const struct cell *ci,
+                                const struct cell *cj, double shift[3]) {
+  for (int k = 0; k < 3; k++) {
+    shift[k] = 0.0;
+    if (!s->periodic) continue;
+    const double d = (cj->loc[k] + 0.5 * cj->width[k]) -
+                     (ci->loc[k] + 0.5 * ci->width[k]);
+    shift[k] = -s->dim[k] * round(d / s->dim[k]);
+  }
+}
+
+enum gravity_top_kind gravity_top_pair_kind(const struct gravity_props *gp,
+                                            const struct space *s,
+                                            const struct cell *ci,
+                                            const struct cell *cj,
+                                            double shift[3]) {
+  nearest_image_shift(s, ci, cj, shift);
+  if (!ci->grav.count || !cj->grav.count) return GRAVITY_TOP_NONE;
+  const struct gravity_tensors *ti = ci->grav.tensors, *tj = cj->grav.tensors;
+  double R[3];
+  const double r2 = separation(ti, tj, shift, R);
+  if (beyond_cut(gp, ti, tj, r2)) return GRAVITY_TOP_NONE;
+  return gravity_mac_accept(gp, ti, tj, r2) ? GRAVITY_TOP_LONG_RANGE
+                                            : GRAVITY_TOP_PAIR;
+}
+
+void gravity_long_range(const struct gravity_props *gp, const struct space *s,
+                        struct cell *T, integertime_t now) {
+  (void)now; /* activity is T's nr_active, counted for now */
+  struct gravity_tensors *t = T->grav.tensors;
+  if (!T->grav.count || !t->nr_active) return;
+  const double r_s = gp->periodic ? gp->r_s : 0.0;
+  for (int j = 0; j < s->nr_top; j++) {
+    const struct cell *cj = &s->top[j];
+    double shift[3], R[3];
+    if (cj == T ||
+        gravity_top_pair_kind(gp, s, T, cj, shift) != GRAVITY_TOP_LONG_RANGE)
+      continue;
+    separation(t, cj->grav.tensors, shift, R);
+    gravity_m2l(&t->l, &cj->grav.tensors->m, R, r_s);
+  }
+}
+
+/* ---- down ---- */
+
+static void l2p_leaf(const struct gravity_props *gp, struct cell *c,
+                     integertime_t now) {
+  const struct gravity_tensors *t = c->grav.tensors;
+  if (!t->l.touched) return;
+  for (int i = 0; i < c->grav.count; i++) {
+    struct gpart *g = &c->grav.parts[i];
+    if (!gpart_is_active(g, now)) continue;
+    double y[3], a[3], pot;
+    for (int k = 0; k < 3; k++) y[k] = g->x[k] - t->m.com[k];
+    gravity_l2p(&t->l, y, a, &pot);
+    for (int k = 0; k < 3; k++) g->a_grav[k] += (float)(gp->G * a[k]);
+    g->potential += (float)(gp->G * pot);
+  }
+}
+
+static void down_cell(const struct gravity_props *gp, struct cell *c,
+                      const struct gravity_tensors *parent,
+                      integertime_t now) {
+  struct gravity_tensors *t = c->grav.tensors;
+  if (!c->grav.count || !t->nr_active) return;
+  if (parent) {
+    double d[3];
+    for (int k = 0; k < 3; k++) d[k] = t->m.com[k] - parent->m.com[k];
+    gravity_l2l(&t->l, &parent->l, d);
+  }
+  if (!c->split) {
+    l2p_leaf(gp, c, now);
+    return;
+  }
+  for (int k = 0; k < 8; k++)
+    if (c->progeny[k]) down_cell(gp, c->progeny[k], t->l.touched ? t : NULL, now);
+}
+
+void gravity_down(const struct gravity_props *gp, struct cell *T,
+                  integertime_t now) {
+  down_cell(gp, T, NULL, now);
+}
+
+double gravity_timestep(const struct gravity_props *gp, const struct gpart *g) {
+  const double a = sqrt((double)g->a_grav[0] * g->a_grav[0] +
+                        (double)g->a_grav[1] * g->a_grav[1] +
+                        (double)g->a_grav[2] * g->a_grav[2]);
+  if (a == 0.0) return HUGE_VAL;
+  return sqrt(2.0 * gp->eta * g->epsilon / a);
+}
