@@ -27,7 +27,7 @@ import plummer
 
 GRID = 32
 DENSE = 8.0
-PROJECTION = 256
+PROJECTION = 128  # ~2 background particles per pixel at n = 32
 
 
 def cell_masses(snap):

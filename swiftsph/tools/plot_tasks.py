@@ -32,8 +32,7 @@ TASK_TYPES = (("drift", 14), ("sort", 0), ("density_self", 2),
               ("density_pair", 3), ("ghost", 4), ("force_self", 6),
               ("force_pair", 7), ("limiter", 12), ("kick2", 8),
               ("timestep", 10), ("kick1", 9), ("end_force", 13),
-              ("grav_multipole", 16), ("grav_multipoles_done", 17),
-              ("grav_self", 10), ("grav_pair", 11), ("grav_long_range", 5),
+              ("grav_multipole", 16), ("grav_self", 10), ("grav_pair", 11), ("grav_long_range", 5),
               ("grav_mesh", 1), ("grav_down", 15))
 # Types that libquicksched reserves (docs/timing-format.md).
 LIBRARY_TYPES = ((-2, "mpi_send", 18), (-3, "mpi_recv", 19))

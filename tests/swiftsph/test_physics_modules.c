@@ -22,8 +22,7 @@ static int kind_of(int type) {
     case TASK_GHOST: case TASK_FORCE_SELF: case TASK_FORCE_PAIR:
     case TASK_LIMITER: case TASK_HYDRO_END_FORCE:
       return HYDRO_TASKS;
-    case TASK_GRAV_MULTIPOLE: case TASK_GRAV_MULTIPOLES_DONE:
-    case TASK_GRAV_SELF: case TASK_GRAV_PAIR: case TASK_GRAV_LONG_RANGE:
+    case TASK_GRAV_MULTIPOLE: case TASK_GRAV_SELF: case TASK_GRAV_PAIR: case TASK_GRAV_LONG_RANGE:
     case TASK_GRAV_MESH: case TASK_GRAV_DOWN:
       return GRAVITY_TASKS;
     default:

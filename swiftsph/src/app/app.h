@@ -17,6 +17,7 @@ struct app_options {
   int hydro;               /* --hydro */
   int self_gravity;        /* --self-gravity */
   long long force_checks;  /* --gravity-force-checks N (0: none) */
+  const char *write_ics;   /* --write-ics FILE: write the ICs and stop */
   int threads;             /* -t */
   long long max_steps;     /* -n: stop after this many steps (-1: none) */
   int task_dumps;          /* -y */
@@ -62,9 +63,15 @@ int app_gravity_props(const struct params *p, const struct unit_system *u,
 int app_load_parameters(const struct app_options *o, struct app_run *run,
                         struct sph_error *e);
 
-/* Builds the engine from the validated parameters: constants, particles,
- * cells, graph, output files.  Every check on input happens here, before
- * the first step. */
+/* The first half of app_setup: the constants, the physics and the
+ * particles (gas, and with gravity every gpart), checked; no file written
+ * and no cell built yet.  For --write-ics, which stops there. */
+int app_make_particles(const struct app_options *o, struct app_run *run,
+                       struct sph_error *e);
+
+/* Builds the engine from the validated parameters: constants, particles
+ * (app_make_particles), cells, graph, output files.  Every check on input
+ * happens here, before the first step. */
 int app_setup(const struct app_options *o, struct app_run *run,
               struct sph_error *e);
 
@@ -73,6 +80,13 @@ int app_run_steps(const struct app_options *o, struct app_run *run,
                   struct sph_error *e);
 
 void app_free(struct app_run *run);
+
+/* Writes the run's particles as a SWIFT/Gadget HDF5 initial-conditions
+ * file at `path` (PartType0 with SWIFT's IC names: Coordinates, Velocities,
+ * Masses, SmoothingLength, InternalEnergy, ParticleIDs; PartType1:
+ * Coordinates, Velocities, Masses, ParticleIDs), through a temporary name
+ * renamed when complete (snapshot_write). */
+int app_write_ics(struct engine *e, const char *path, struct sph_error *err);
 
 /* Writes snapshot number index at time t (engine callback). */
 int app_write_snapshot(struct engine *e, int index, double time,

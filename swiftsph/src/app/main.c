@@ -27,6 +27,8 @@ static void usage(FILE *out) {
           "  --gravity-force-checks N\n"
           "                        exact forces of every N-th particle by ID\n"
           "                        on steps where all are active\n"
+          "  --write-ics FILE      write the particles as a SWIFT/Gadget HDF5\n"
+          "                        IC file and stop (no step runs)\n"
           "  -t, --threads N       worker threads (default: all cores)\n"
           "  -n, --steps N         stop after N steps\n"
           "  -P, --param S:k:v     set parameter S:k to v (repeatable)\n"
@@ -56,7 +58,14 @@ static void print_help(void) {
   params_destroy(p);
 }
 
-enum { OPT_SCENE = 256, OPT_HYDRO, OPT_GRAVITY, OPT_FORCE_CHECKS, OPT_VERSION };
+enum {
+  OPT_SCENE = 256,
+  OPT_HYDRO,
+  OPT_GRAVITY,
+  OPT_FORCE_CHECKS,
+  OPT_WRITE_ICS,
+  OPT_VERSION
+};
 
 /* Returns 0 to run, 1 to exit successfully (help, version), -1 on error. */
 static int parse_args(int argc, char **argv, struct app_options *o) {
@@ -65,6 +74,7 @@ static int parse_args(int argc, char **argv, struct app_options *o) {
       {"hydro", no_argument, NULL, OPT_HYDRO},
       {"self-gravity", no_argument, NULL, OPT_GRAVITY},
       {"gravity-force-checks", required_argument, NULL, OPT_FORCE_CHECKS},
+      {"write-ics", required_argument, NULL, OPT_WRITE_ICS},
       {"threads", required_argument, NULL, 't'},
       {"steps", required_argument, NULL, 'n'},
       {"param", required_argument, NULL, 'P'},
@@ -83,6 +93,7 @@ static int parse_args(int argc, char **argv, struct app_options *o) {
         if (parse_int("--gravity-force-checks", optarg, 1, &v)) return -1;
         o->force_checks = v;
         break;
+      case OPT_WRITE_ICS: o->write_ics = optarg; break;
       case 't':
         if (parse_int("--threads", optarg, 1, &v)) return -1;
         o->threads = (int)v;
@@ -129,8 +140,10 @@ int main(int argc, char **argv) {
   struct sph_error e = {{0}};
   int rc = overrides ? parse_args(argc, argv, &o) : -1;
   if (rc == 0) {
-    if (app_load_parameters(&o, &run, &e) || app_setup(&o, &run, &e) ||
-        app_run_steps(&o, &run, &e)) {
+    if (app_load_parameters(&o, &run, &e) ||
+        (o.write_ics ? app_make_particles(&o, &run, &e) ||
+                           app_write_ics(&run.engine, o.write_ics, &e)
+                     : app_setup(&o, &run, &e) || app_run_steps(&o, &run, &e))) {
       fprintf(stderr, "swiftsph: %s\n", e.msg);
       rc = -1;
     }

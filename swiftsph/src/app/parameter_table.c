@@ -147,6 +147,11 @@ static const struct param_spec table[] = {
 
     {"Scheduler:cell_split_size", PARAM_INT, "400", 8, 1 << 24, NULL,
      "cells with more particles are split"},
+    /* Gravity's leaves hold fewer particles than hydro's cells: the
+     * leaves' P2P is most of a force loop, and smaller leaves let more of
+     * it go through multipoles (docs/results/gravity.md measures it). */
+    {"Scheduler:cell_split_size_gravity", PARAM_INT, "100", 8, 1 << 24, NULL,
+     "with gravity, cells with more gravity particles are split"},
     {"Scheduler:max_top_level_cells", PARAM_INT, "12", 3, 1024, NULL,
      "most top-level cells per side"},
 

@@ -257,8 +257,8 @@ static int gravity_setup(const struct app_options *o, struct app_run *run,
   return 0;
 }
 
-int app_setup(const struct app_options *o, struct app_run *run,
-              struct sph_error *e) {
+int app_make_particles(const struct app_options *o, struct app_run *run,
+                       struct sph_error *e) {
   struct engine *en = &run->engine;
   const struct params *p = run->params;
   if (params_bool(p, "Restarts:enable"))
@@ -273,6 +273,7 @@ int app_setup(const struct app_options *o, struct app_run *run,
   struct space *s = &en->space;
   s->periodic = params_bool(p, "InitialConditions:periodic");
   s->split_size = (int)params_int(p, "Scheduler:cell_split_size");
+  s->grav_split_size = (int)params_int(p, "Scheduler:cell_split_size_gravity");
   s->max_top_cells = (int)params_int(p, "Scheduler:max_top_level_cells");
   s->kernel_gamma = en->hydro.kernel.gamma;
   if (o->scene && params_is_given(p, "InitialConditions:file_name") &&
@@ -284,9 +285,14 @@ int app_setup(const struct app_options *o, struct app_run *run,
   s->xparts = s->nr_parts ? calloc(s->nr_parts, sizeof *s->xparts) : NULL;
   if (s->nr_parts && !s->xparts)
     return sph_fail(e, "out of memory for the particles");
-  if (en->with_gravity && gravity_setup(o, run, e)) return -1;
-  if (outputs_from_params(o, run, e)) return -1;
   en->run_info = run;
+  return en->with_gravity ? gravity_setup(o, run, e) : 0;
+}
+
+int app_setup(const struct app_options *o, struct app_run *run,
+              struct sph_error *e) {
+  struct engine *en = &run->engine;
+  if (app_make_particles(o, run, e) || outputs_from_params(o, run, e)) return -1;
   en->write_snapshot = app_write_snapshot;
   if (engine_init(en, e)) return -1;
   en->wall_start = outputs_wall_clock();

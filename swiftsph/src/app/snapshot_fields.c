@@ -326,7 +326,28 @@ static void gravity_scheme(const struct gravity_props *g, struct attribute_list 
 
 /* ---- The snapshot ---------------------------------------------------------- */
 
-int app_write_snapshot(struct engine *e, int index, double time, struct sph_error *err) {
+/* An IC file's gas: what SWIFT's (and our) IC reader reads, under the
+ * names it reads them by (the snapshot's SmoothingLengths and
+ * InternalEnergies are SmoothingLength and InternalEnergy there). */
+static void gas_ic_fields(const struct engine *e, struct field_list *l) {
+  const struct part *p = e->space.parts;
+  const size_t stride = sizeof *p;
+  add_field(l, "Coordinates", "Co-moving positions of the particles", IO_DOUBLE, 3, p->x,
+            stride, COMOVING_LENGTH);
+  add_field(l, "Velocities", "Peculiar velocities of the particles", IO_FLOAT, 3, p->v,
+            stride, VELOCITY);
+  add_field(l, "Masses", "Masses of the particles", IO_FLOAT, 1, &p->mass, stride, MASS);
+  add_field(l, "SmoothingLength", "Co-moving smoothing lengths of the particles",
+            IO_FLOAT, 1, &p->h, stride, COMOVING_LENGTH);
+  add_field(l, "InternalEnergy", "Thermal energies per unit mass of the particles",
+            IO_FLOAT, 1, &p->u, stride, SPECIFIC_ENERGY);
+  add_field(l, "ParticleIDs", "Unique IDs of the particles", IO_INT64, 1, &p->id, stride,
+            NUMBER);
+}
+
+/* Writes a snapshot (ics 0) or an IC file (ics 1) of e at `time` to path. */
+static int write_particles(struct engine *e, const char *path, double time, int ics,
+                           struct sph_error *err) {
   const struct app_run *run = e->run_info;
   struct snapshot_data d = {0};
   if (gather(e, run->params, &d, err) < 0) {
@@ -334,12 +355,16 @@ int app_write_snapshot(struct engine *e, int index, double time, struct sph_erro
     return -1;
   }
   /* Only the types the run has particles of get a group. */
-  const int with_accelerations = params_bool(run->params, "Snapshots:accelerations");
+  const int with_accelerations =
+      !ics && params_bool(run->params, "Snapshots:accelerations");
   struct field_list gas = {.count = 0}, dark_matter = {.count = 0};
   struct io_particle_group groups[2];
   int group_count = 0;
   if (e->space.nr_parts > 0) {
-    gas_fields(e, d.gas, with_accelerations, &gas);
+    if (ics)
+      gas_ic_fields(e, &gas);
+    else
+      gas_fields(e, d.gas, with_accelerations, &gas);
     groups[group_count++] = (struct io_particle_group){0, (long long)e->space.nr_parts,
                                                        gas.items, gas.count};
   }
@@ -366,10 +391,19 @@ int app_write_snapshot(struct engine *e, int index, double time, struct sph_erro
       .run_name = run->run_name,
   };
   memcpy(h.box, e->space.dim, sizeof h.box);
-  char path[1200];
-  snprintf(path, sizeof path, "%s/%s_%04d.hdf5", run->snapshot_dir, e->out.basename, index);
   const int rc = snapshot_write(path, &h, groups, group_count, err);
   if (rc == 0) printf("[swiftsph] wrote %s at t=%g\n", path, time);
   free_snapshot_data(&d);
   return rc;
+}
+
+int app_write_snapshot(struct engine *e, int index, double time, struct sph_error *err) {
+  const struct app_run *run = e->run_info;
+  char path[1200];
+  snprintf(path, sizeof path, "%s/%s_%04d.hdf5", run->snapshot_dir, e->out.basename, index);
+  return write_particles(e, path, time, 0, err);
+}
+
+int app_write_ics(struct engine *e, const char *path, struct sph_error *err) {
+  return write_particles(e, path, e->tl.time_begin, 1, err);
 }

@@ -2,33 +2,34 @@
  * method on the cell octree (gravity/gravity_tasks.h), with a periodic
  * box's long range from the particle mesh (gravity/pm_mesh.h).
  *
- * Per top-level cell T with gravity particles:
+ * Before the step's graph is built (before_graph), whenever a gpart is
+ * active: every top cell with gparts is drifted and its multipoles made
+ * (P2M, M2M) - in a graph of its own, one multipole task per top cell on
+ * the scheduler's threads - and, in a periodic box, the mesh is solved.
+ * The step's graph is then built from these multipoles, so every opening
+ * decision it takes is the one its tasks take.  Per top cell T with active
+ * gparts:
  *
- *   multipole(T) -> self(T), pair(T, T') -> down(T)
- *   every multipole -> multipoles_done -> long_range(T) -> down(T)
- *   mesh(T)                                  (periodic boxes)
+ *   drift(T) -> self(T), pair(T, T'), long_range(T) -> down(T) -> kick2(T)
+ *   drift(T) -> mesh(T) -> kick2(T)                    (periodic boxes)
  *
- * - multipole(T) is the entry (after the drift): P2M and M2M over T's
- *   tree, for every top cell with gparts whenever any gravity is active,
- *   since far cells act through their multipoles; down(T) and mesh(T) are
- *   the exits (before kick2), on T with active gparts.
  * - Two top cells interact by a pair task when their multipoles are not
  *   accepted (gravity_top_pair_kind: the task walks both trees), by one
  *   M2L in each active one's long-range task when they are, or not at all
- *   in a periodic box beyond the tree's cut-off.  Since the long-range
- *   task reads every top multipole, one empty task gathers the multipole
- *   tasks instead of an edge per pair of cells.
+ *   in a periodic box beyond the tree's cut-off.
  * - self, pair, long_range and mesh write their top cells' gparts and
  *   local fields: they lock the cells' gravity resources, one per top cell
  *   (the tree walks stay inside a task).  The hydro resources are others:
  *   hydro and gravity tasks on one cell run at the same time.
- * - The mesh is solved before the graph runs (before_run: all particles
- *   drifted, CIC, FFTW's threads), each mesh(T) only interpolates. */
+ * - Every gravity task waits for its cells' drifts, which by then find
+ *   the particles where before_graph put them: they only ready the gas
+ *   for hydro's loops. */
 #include <stdio.h>
 #include <stdlib.h>
 
 #include "engine/engine.h"
 #include "engine/physics_module.h"
+#include "engine/runner.h"
 #include "engine/task_types.h"
 #include "gravity/force_checks.h"
 #include "gravity/gravity_tasks.h"
@@ -64,14 +65,14 @@ static int add_resources(struct engine *e, struct cell *T, int owner) {
 static int add_cell_tasks(struct engine *e, struct cell *T, int touched,
                           struct module_ends *ends) {
   struct cell_gravity *g = &T->grav;
-  const int has = touched && g->count > 0;
-  const int active = has && cell_is_active_gravity(T, e->ti_current);
-  if (graph_add_cell_task(e, has, TASK_GRAV_MULTIPOLE, T, &g->t_multipole) ||
-      graph_add_cell_task(e, active, TASK_GRAV_LONG_RANGE, T, &g->t_long_range) ||
+  const int active = touched && g->count > 0 &&
+                     cell_is_active_gravity(T, e->ti_current);
+  if (graph_add_cell_task(e, active, TASK_GRAV_LONG_RANGE, T, &g->t_long_range) ||
       graph_add_cell_task(e, active && e->mesh, TASK_GRAV_MESH, T, &g->t_mesh) ||
       graph_add_cell_task(e, active, TASK_GRAV_DOWN, T, &g->t_down))
     return -1;
-  ends->entry[0] = g->t_multipole;
+  ends->entry[0] = g->t_long_range;
+  ends->entry[1] = g->t_mesh;
   ends->exit[0] = g->t_down;
   ends->exit[1] = g->t_mesh;
   if (!active) return 0;
@@ -79,8 +80,7 @@ static int add_cell_tasks(struct engine *e, struct cell *T, int touched,
   return self < 0 || graph_lock(e, self, g->res) ||
          graph_lock(e, g->t_long_range, g->res) ||
          (g->t_mesh >= 0 && graph_lock(e, g->t_mesh, g->res)) ||
-         graph_depend(e, g->t_multipole, self) ||
-         graph_depend(e, self, g->t_down) ||
+         graph_depend(e, T->t_drift, self) || graph_depend(e, self, g->t_down) ||
          graph_depend(e, g->t_long_range, g->t_down);
 }
 
@@ -88,27 +88,18 @@ static int add_pair(struct engine *e, struct cell *ci, struct cell *cj,
                     const double shift[3]) {
   qsched_task_t t = graph_add_task(e, TASK_GRAV_PAIR, ci, cj, 0, shift);
   return t < 0 || graph_lock(e, t, ci->grav.res) ||
-         graph_lock(e, t, cj->grav.res) ||
-         graph_depend(e, ci->grav.t_multipole, t) ||
-         graph_depend(e, cj->grav.t_multipole, t) ||
-         graph_depend(e, t, ci->grav.t_down) || graph_depend(e, t, cj->grav.t_down);
+         graph_lock(e, t, cj->grav.res) || graph_depend(e, ci->t_drift, t) ||
+         graph_depend(e, cj->t_drift, t) || graph_depend(e, t, ci->grav.t_down) ||
+         graph_depend(e, t, cj->grav.t_down);
 }
 
-/* The pair tasks between top cells, and the gathering of the multipoles
- * for the long-range tasks. */
+/* The pair tasks between top cells whose multipoles are not accepted. */
 static int add_interactions(struct engine *e) {
   struct space *s = &e->space;
   const integertime_t now = e->ti_current;
-  if (!any_active(e)) return 0;
-  qsched_task_t done = graph_add_task(e, TASK_GRAV_MULTIPOLES_DONE, &s->top[0],
-                                      NULL, 0, NULL);
-  if (done < 0) return -1;
   for (int i = 0; i < s->nr_top; i++) {
     struct cell *ci = &s->top[i];
     if (!ci->grav.count) continue;
-    if (graph_depend(e, ci->grav.t_multipole, done) ||
-        graph_depend(e, done, ci->grav.t_long_range))
-      return -1;
     for (int j = i + 1; j < s->nr_top; j++) {
       struct cell *cj = &s->top[j];
       if (!cj->grav.count ||
@@ -123,20 +114,33 @@ static int add_interactions(struct engine *e) {
   return 0;
 }
 
-/* The mesh's solve: every gpart at the current time, then the FFTs. */
-static int before_run(struct engine *e, struct sph_error *err) {
-  if (!e->mesh || !any_active(e)) return 0;
-  engine_drift_all(e, e->ti_current);
+/* Every top cell's multipoles at the current time, on the scheduler's
+ * threads, then the mesh's solve (CIC, then FFTW's threads). */
+static int before_graph(struct engine *e, struct sph_error *err) {
+  if (!any_active(e)) return 0;
+  qsched_reset(e->sched);
+  e->graph.count = 0;
+  for (int t = 0; t < e->space.nr_top; t++)
+    if (e->space.top[t].grav.count &&
+        graph_add_task(e, TASK_GRAV_MULTIPOLE, &e->space.top[t], NULL, 0, NULL) < 0)
+      return sph_fail(err, "out of memory for the multipole tasks");
+  int rc = qsched_run(e->sched, e->nr_threads, runner_run_task, e);
+  if (rc != QSCHED_OK)
+    return sph_fail(err, "step %lld: scheduler error: %s", e->step,
+                    qsched_strerror(rc));
+  step_graph_record_costs(e);
+  if (!e->mesh) return 0;
   return pm_mesh_compute(e->mesh, e->space.gparts, e->space.nr_gparts, err);
 }
 
-/* --gravity-force-checks N: on a step where every gpart is active, the
- * exact forces of every N-th gpart by ID against the code's. */
+/* --gravity-force-checks N: on a step where every gpart was active (each
+ * has started a new step now), the exact forces of every N-th gpart by ID
+ * against the code's. */
 static int after_run(struct engine *e, struct sph_error *err) {
   if (e->force_checks_every <= 0) return 0;
   const struct space *s = &e->space;
   for (size_t i = 0; i < s->nr_gparts; i++)
-    if (!gpart_is_active(&s->gparts[i], e->ti_current)) return 0;
+    if (s->gparts[i].ti_begin != e->ti_current) return 0;
   char path[1100];
   snprintf(path, sizeof path, "%s/gravity_checks_step%04lld.txt", e->out.dir,
            e->step);
@@ -159,19 +163,15 @@ const struct physics_module module_gravity = {
     .add_resources = add_resources,
     .add_cell_tasks = add_cell_tasks,
     .add_interactions = add_interactions,
-    .before_run = before_run,
+    .before_graph = before_graph,
     .after_run = after_run,
 };
 
 /* ---- what gravity's tasks do (the rows of task_types.h) ---- */
 
 void gravity_task_multipole(struct engine *e, const struct task_args *a) {
+  engine_drift_top(e, a->ci, e->ti_current);
   gravity_multipoles_build(&e->grav, a->ci, e->ti_current);
-}
-
-void gravity_task_multipoles_done(struct engine *e, const struct task_args *a) {
-  (void)e;
-  (void)a;
 }
 
 void gravity_task_self(struct engine *e, const struct task_args *a) {

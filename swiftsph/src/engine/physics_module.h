@@ -47,8 +47,9 @@ struct physics_module {
                         struct module_ends *ends);
   /* Adds the step's interactions between cells. */
   int (*add_interactions)(struct engine *e);
-  /* Work before the graph runs, after the graph is built (may be NULL). */
-  int (*before_run)(struct engine *e, struct sph_error *err);
+  /* Work before the step's graph is built (may be NULL); it may run
+   * graphs of its own on the scheduler. */
+  int (*before_graph)(struct engine *e, struct sph_error *err);
   /* Work after the graph ran (may be NULL). */
   int (*after_run)(struct engine *e, struct sph_error *err);
 };
@@ -85,7 +86,6 @@ void hydro_task_end_force(struct engine *e, const struct task_args *a);
 
 /* Gravity's task functions (module_gravity.c). */
 void gravity_task_multipole(struct engine *e, const struct task_args *a);
-void gravity_task_multipoles_done(struct engine *e, const struct task_args *a);
 void gravity_task_self(struct engine *e, const struct task_args *a);
 void gravity_task_pair(struct engine *e, const struct task_args *a);
 void gravity_task_long_range(struct engine *e, const struct task_args *a);

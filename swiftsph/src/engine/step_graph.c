@@ -5,7 +5,7 @@
  *
  *   drift(T) -> hydro: sort -> density self/pair -> ghost -> force self/pair
  *                      -> limiter (or end_force)
- *            -> gravity: multipole -> self/pair/long-range -> down, mesh
+ *            -> gravity: self/pair/long-range -> down, mesh
  *            -> kick2(T) -> timestep(T) -> kick1(T)
  *
  * module_hydro.c and module_gravity.c declare their tasks, dependencies and
@@ -104,6 +104,10 @@ static int add_cell_tasks(struct engine *e, struct cell *T, int touched) {
 
 int step_graph_build(struct engine *e, struct sph_error *err) {
   struct space *s = &e->space;
+  for (int m = 0; m < MODULE_COUNT; m++)
+    if (modules[m]->enabled(e) && modules[m]->before_graph &&
+        modules[m]->before_graph(e, err))
+      return -1;
   char *touched = calloc(s->nr_top ? s->nr_top : 1, 1);
   if (!touched) return sph_fail(err, "out of memory for the task graph");
   for (int m = 0; m < MODULE_COUNT; m++)
@@ -123,12 +127,7 @@ int step_graph_build(struct engine *e, struct sph_error *err) {
   free(touched);
   for (int m = 0; m < MODULE_COUNT && !rc; m++)
     if (modules[m]->enabled(e)) rc = modules[m]->add_interactions(e);
-  if (rc) return sph_fail(err, "cannot build the task graph (out of memory)");
-  for (int m = 0; m < MODULE_COUNT; m++)
-    if (modules[m]->enabled(e) && modules[m]->before_run &&
-        modules[m]->before_run(e, err))
-      return -1;
-  return 0;
+  return rc ? sph_fail(err, "cannot build the task graph (out of memory)") : 0;
 }
 
 void modules_release_cells(struct engine *e) {

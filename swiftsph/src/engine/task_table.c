@@ -71,8 +71,6 @@ static const struct task_type_info table[TASK_TYPE_COUNT] = {
                               hydro_task_end_force, nothing},
     [TASK_GRAV_MULTIPOLE] = {"grav_multipole", TASK_SCOPE_CELL,
                              gravity_task_multipole, per_particle},
-    [TASK_GRAV_MULTIPOLES_DONE] = {"grav_multipoles_done", TASK_SCOPE_CELL,
-                                   gravity_task_multipoles_done, nothing},
     [TASK_GRAV_SELF] = {"grav_self", TASK_SCOPE_SELF, gravity_task_self,
                         gravity_self},
     [TASK_GRAV_PAIR] = {"grav_pair", TASK_SCOPE_PAIR, gravity_task_pair,

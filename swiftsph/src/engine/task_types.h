@@ -33,8 +33,7 @@ enum task_type {
   /* hydrodynamics: the end of a top cell's forces when there is no limiter */
   TASK_HYDRO_END_FORCE,
   /* self-gravity */
-  TASK_GRAV_MULTIPOLE,
-  TASK_GRAV_MULTIPOLES_DONE,
+  TASK_GRAV_MULTIPOLE, /* before the step's graph, in one of its own */
   TASK_GRAV_SELF,
   TASK_GRAV_PAIR,
   TASK_GRAV_LONG_RANGE,

@@ -15,8 +15,8 @@
  * every pair into the source block (-f on one side, +f on the other, the
  * same float), so momentum is conserved to rounding.  Results are scattered
  * back, times G, into the active gparts only.  The kernel routine is
- * compiled twice (AVX2+FMA and the baseline) and picked at run time, since
- * the default build targets the baseline x86-64. */
+ * compiled twice (AVX2+FMA and the baseline) and picked at run time
+ * (p2p_blocks), since the default build targets the baseline x86-64. */
 /* gcc assumes by default that floating-point operations may trap
  * (-ftrapping-math) and then keeps the selects of the kernel below as
  * branches, which leaves the loops scalar; nothing in swiftsph reads the
@@ -50,11 +50,6 @@ struct p2p_block {
   int n, n_pad;
 };
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#define P2P_TARGETS __attribute__((target_clones("arch=x86-64-v3", "default")))
-#else
-#define P2P_TARGETS
-#endif
 
 /* Positions relative to origin (for a shifted cell: ref - shift). */
 static void block_gather(struct p2p_block *b, const struct gpart *g, int n,
@@ -167,9 +162,9 @@ p2p_rows(struct p2p_block *A, struct p2p_block *B, int self, int truncated,
 
 /* The four variants of the row loop, each with its flags constant so
  * that the compiler drops what the variant does not need. */
-P2P_TARGETS
-static void p2p_blocks(struct p2p_block *A, struct p2p_block *B, int self,
-                       int react, double r_s) {
+static inline __attribute__((always_inline)) void
+p2p_variants(struct p2p_block *A, struct p2p_block *B, int self, int react,
+             double r_s) {
   if (r_s > 0.0) {
     if (react)
       p2p_rows(A, B, self, 1, 1, r_s);
@@ -181,6 +176,29 @@ static void p2p_blocks(struct p2p_block *A, struct p2p_block *B, int self,
     else
       p2p_rows(A, B, self, 0, 0, r_s);
   }
+}
+
+/* The kernel compiled for AVX2 + FMA beside the baseline one, and the CPU
+ * asked at each call (a load of a word the C library's start-up set):
+ * explicit, rather than an ifunc (target_clones), whose resolver runs
+ * before ThreadSanitizer's run time is up and crashes the TSan tests. */
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target("avx2,fma"))) static void
+p2p_blocks_avx2(struct p2p_block *A, struct p2p_block *B, int self, int react,
+                double r_s) {
+  p2p_variants(A, B, self, react, r_s);
+}
+#endif
+
+static void p2p_blocks(struct p2p_block *A, struct p2p_block *B, int self,
+                       int react, double r_s) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+    p2p_blocks_avx2(A, B, self, react, r_s);
+    return;
+  }
+#endif
+  p2p_variants(A, B, self, react, r_s);
 }
 
 static int any_active(const struct gpart *g, int n, integertime_t now) {

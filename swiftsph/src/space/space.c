@@ -231,7 +231,7 @@ static int cell_split(struct space *s, struct cell *c) {
   double child_w_min = 0.5 * fmin(c->width[0], fmin(c->width[1], c->width[2]));
   int hydro_split = c->hydro.count > s->split_size && c->depth < MAX_DEPTH &&
                     child_w_min >= SPACE_REBUILD_MARGIN * s->kernel_gamma * c->hydro.h_max;
-  int gravity_split = c->grav.count > s->split_size && c->depth < MAX_DEPTH;
+  int gravity_split = c->grav.count > s->grav_split_size && c->depth < MAX_DEPTH;
   if (!hydro_split && !gravity_split) return 0;
 
   size_t first[9], gfirst[9] = {0};

@@ -25,6 +25,7 @@ struct space {
   size_t nr_gparts;
 
   int split_size;     /* Scheduler:cell_split_size */
+  int grav_split_size; /* Scheduler:cell_split_size_gravity */
   int max_top_cells;  /* Scheduler:max_top_level_cells, per side */
   float kernel_gamma; /* support / h */
 
