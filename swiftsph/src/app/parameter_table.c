@@ -123,7 +123,7 @@ static const struct param_spec table[] = {
     {"Gravity:MAC", PARAM_STRING, "geometric", ANY, "adaptive|geometric",
      "multipole acceptance: adaptive (Dehnen 2014) or geometric (theta_cr); "
      "the first step is always geometric"},
-    {"Gravity:theta_cr", PARAM_DOUBLE, "0.5", 1e-3, 0.999, NULL,
+    {"Gravity:theta_cr", PARAM_DOUBLE, "0.7", 1e-3, 0.999, NULL,
      "opening angle of the geometric criterion"},
     {"Gravity:epsilon_fmm", PARAM_DOUBLE, "0.001", 1e-12, 1, NULL,
      "relative force accuracy of the adaptive criterion"},
@@ -131,7 +131,7 @@ static const struct param_spec table[] = {
      NULL, "Plummer-equivalent softening of dark matter [internal units]"},
     {"Gravity:max_physical_baryon_softening", PARAM_DOUBLE, "0", NON_NEGATIVE,
      NULL, "Plummer-equivalent softening of gas [internal units]"},
-    {"Gravity:mesh_side_length", PARAM_INT, "64", 2, 4096, NULL,
+    {"Gravity:mesh_side_length", PARAM_INT, "64", 8, 4096, NULL,
      "cells of the periodic box's PM mesh per side (even)"},
     {"Gravity:a_smooth", PARAM_DOUBLE, "1.25", 0.1, 10, NULL,
      "split scale r_s in mesh cells"},

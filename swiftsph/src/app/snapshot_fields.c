@@ -26,8 +26,9 @@
 #include "gravity/gpart.h"
 #include "io/snapshot.h"
 
-/* What PartType0 writes that struct part does not hold. */
+/* What PartType0 writes that struct part does not hold as written. */
 struct gas_row {
+  double x[3];           /* inside the box when it is periodic */
   float entropy;
   float potential;       /* its gpart's (runs with gravity) */
   float acceleration[3]; /* a_hydro, plus its gpart's a_grav with gravity */
@@ -130,6 +131,8 @@ static int fill_gas_rows(const struct engine *e, struct gas_row *rows,
   for (size_t i = 0; i < s->nr_parts; i++) {
     const struct part *p = &s->parts[i];
     struct gas_row *row = &rows[i];
+    memcpy(row->x, p->x, sizeof row->x);
+    if (s->periodic) space_wrap_position(s, row->x);
     row->entropy = gm1 * p->u / powf(p->rho, gm1);
     memcpy(row->acceleration, p->a_hydro, sizeof row->acceleration);
     row->potential = 0.f;
@@ -150,13 +153,15 @@ static size_t count_dark_matter(const struct space *s) {
   return n;
 }
 
-/* The velocity at the snapshot's time, as the drift predicts the gas's:
- * v_full was kicked to ti_kick, and a_grav carries it on to now. */
+/* The velocity at the snapshot's time (tick ti, which the particles were
+ * drifted to), as the drift predicts the gas's: v_full was kicked to
+ * ti_kick, and a_grav carries it on to ti. */
 static void fill_dark_matter_row(const struct engine *e, const struct gpart *g,
-                                 struct dark_matter_row *row) {
-  const float dt = (float)((double)(e->ti_current - g->ti_kick) * e->tl.time_base);
+                                 integertime_t ti, struct dark_matter_row *row) {
+  const float dt = (float)((double)(ti - g->ti_kick) * e->tl.time_base);
+  memcpy(row->x, g->x, sizeof row->x);
+  if (e->space.periodic) space_wrap_position(&e->space, row->x);
   for (int k = 0; k < 3; k++) {
-    row->x[k] = g->x[k];
     row->v[k] = g->v_full[k] + g->a_grav[k] * dt;
     row->acceleration[k] = g->a_grav[k];
   }
@@ -166,17 +171,18 @@ static void fill_dark_matter_row(const struct engine *e, const struct gpart *g,
   row->id = g->id;
 }
 
-static void fill_dark_matter_rows(const struct engine *e, struct dark_matter_row *rows) {
+static void fill_dark_matter_rows(const struct engine *e, integertime_t ti,
+                                  struct dark_matter_row *rows) {
   const struct space *s = &e->space;
   size_t n = 0;
   for (size_t j = 0; j < s->nr_gparts; j++) {
     if (s->gparts[j].type == GPART_DARK_MATTER)
-      fill_dark_matter_row(e, &s->gparts[j], &rows[n++]);
+      fill_dark_matter_row(e, &s->gparts[j], ti, &rows[n++]);
   }
 }
 
 static int gather(const struct engine *e, const struct params *params,
-                  struct snapshot_data *d, struct sph_error *err) {
+                  integertime_t ti, struct snapshot_data *d, struct sph_error *err) {
   const size_t nr_parts = e->space.nr_parts;
   d->nr_dark_matter = count_dark_matter(&e->space);
   app_parameter_table(&d->parameter_capacity);
@@ -190,7 +196,7 @@ static int gather(const struct engine *e, const struct params *params,
                     "snapshot: out of memory for %zu gas and %zu dark-matter particles",
                     nr_parts, d->nr_dark_matter);
   if (fill_gas_rows(e, d->gas, err) < 0) return -1;
-  fill_dark_matter_rows(e, d->dark_matter);
+  fill_dark_matter_rows(e, ti, d->dark_matter);
   params_foreach(params, collect_parameter, d);
   return 0;
 }
@@ -206,8 +212,8 @@ static void gas_fields(const struct engine *e, const struct gas_row *rows,
                        int with_accelerations, struct field_list *l) {
   const struct part *p = e->space.parts;
   const size_t stride = sizeof *p, row_stride = sizeof *rows;
-  add_field(l, "Coordinates", "Co-moving positions of the particles", IO_DOUBLE, 3, p->x,
-            stride, COMOVING_LENGTH);
+  add_field(l, "Coordinates", "Co-moving positions of the particles", IO_DOUBLE, 3, rows->x,
+            row_stride, COMOVING_LENGTH);
   add_field(l, "Velocities", "Peculiar velocities of the particles", IO_FLOAT, 3, p->v,
             stride, VELOCITY);
   add_field(l, "Masses", "Masses of the particles", IO_FLOAT, 1, &p->mass, stride, MASS);
@@ -329,11 +335,12 @@ static void gravity_scheme(const struct gravity_props *g, struct attribute_list 
 /* An IC file's gas: what SWIFT's (and our) IC reader reads, under the
  * names it reads them by (the snapshot's SmoothingLengths and
  * InternalEnergies are SmoothingLength and InternalEnergy there). */
-static void gas_ic_fields(const struct engine *e, struct field_list *l) {
+static void gas_ic_fields(const struct engine *e, const struct gas_row *rows,
+                          struct field_list *l) {
   const struct part *p = e->space.parts;
   const size_t stride = sizeof *p;
-  add_field(l, "Coordinates", "Co-moving positions of the particles", IO_DOUBLE, 3, p->x,
-            stride, COMOVING_LENGTH);
+  add_field(l, "Coordinates", "Co-moving positions of the particles", IO_DOUBLE, 3, rows->x,
+            sizeof *rows, COMOVING_LENGTH);
   add_field(l, "Velocities", "Peculiar velocities of the particles", IO_FLOAT, 3, p->v,
             stride, VELOCITY);
   add_field(l, "Masses", "Masses of the particles", IO_FLOAT, 1, &p->mass, stride, MASS);
@@ -350,7 +357,7 @@ static int write_particles(struct engine *e, const char *path, double time, int 
                            struct sph_error *err) {
   const struct app_run *run = e->run_info;
   struct snapshot_data d = {0};
-  if (gather(e, run->params, &d, err) < 0) {
+  if (gather(e, run->params, timeline_tick_of(&e->tl, time), &d, err) < 0) {
     free_snapshot_data(&d);
     return -1;
   }
@@ -362,7 +369,7 @@ static int write_particles(struct engine *e, const char *path, double time, int 
   int group_count = 0;
   if (e->space.nr_parts > 0) {
     if (ics)
-      gas_ic_fields(e, &gas);
+      gas_ic_fields(e, d.gas, &gas);
     else
       gas_fields(e, d.gas, with_accelerations, &gas);
     groups[group_count++] = (struct io_particle_group){0, (long long)e->space.nr_parts,

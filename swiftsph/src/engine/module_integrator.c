@@ -174,12 +174,12 @@ void integrator_timestep(struct engine *e, const struct task_args *a) {
     p->wakeup_bin = 127;
     integrator_sync_gpart(e, p, &T->hydro.xparts[i]);
     r.updates++;
+    r.g_updates += e->with_gravity; /* its gpart, now past this step */
   }
   for (int i = 0; i < T->grav.count; i++) {
     struct gpart *g = &T->grav.parts[i];
-    if (g->ti_end != now) continue;
+    if (g->type != GPART_DARK_MATTER || g->ti_end != now) continue;
     r.g_updates++;
-    if (g->type != GPART_DARK_MATTER) continue;
     double dt = fmin(e->dt_max, gravity_timestep(&e->grav, g));
     start_step(now, new_bin(e, dt, 127), &g->ti_begin, &g->ti_end, &g->time_bin,
                &r);

@@ -3,7 +3,8 @@
  * The per-step line follows SWIFT's (step, time, scale factor, redshift,
  * time step, min/max active time bin, updates, wall-clock ms) so that tools
  * reading SWIFT's timesteps.txt read ours; statistics.txt has one line per
- * Statistics:delta_time with the conserved totals. */
+ * Statistics:delta_time with the conserved totals (with gravity at the time
+ * of the step it falls into, as SWIFT writes it). */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include "engine/outputs.h"
 #include "engine/task_types.h"
@@ -185,6 +186,15 @@ int outputs_after_step(struct engine *e, integertime_t next, double wall_ms,
                              e->next_snapshot);
     double t = fmin(ts, tsnap);
     if (!(t < t_next) || t > t_end * (1 + 1e-12)) break;
+    if (ts == t && e->with_gravity) {
+      /* at the step's own time: a particle's potential is that of its
+       * last force step, which for the active ones is this one - drifted
+       * to t, every potential would be stale */
+      engine_drift_all(e, e->ti_current);
+      write_statistics(e, timeline_time(&e->tl, e->ti_current));
+      e->next_statistics++;
+      continue;
+    }
     engine_drift_all(e, timeline_tick_of(&e->tl, t));
     if (ts == t) {
       write_statistics(e, t);

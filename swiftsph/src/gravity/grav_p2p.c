@@ -29,7 +29,6 @@
 
 #include "gravity/multipole.h"
 #include "gravity/softening.h"
-#include "gravity/truncation.h"
 
 enum { P2P_LANES = 8, P2P_BLOCK = 512 }; /* P2P_BLOCK % P2P_LANES == 0 */
 
@@ -78,6 +77,41 @@ static void block_scatter(const struct p2p_block *b, struct gpart *g, double G,
   }
 }
 
+/* exp(-y) for y >= 0 in float, without a branch or a call, so that the
+ * periodic kernel's loop stays vectorised (glibc's expf is a call unless
+ * the build is -ffast-math): 2^-y/ln2 = 2^-k 2^-f with k the nearest
+ * integer, |f| <= 1/2, and 2^-f = e^(-f ln 2) by its Taylor series to
+ * degree 6, whose remainder (0.347^7 / 7!) is 1.3e-7 relative.  y is
+ * capped at 80 (e^-80 = 1.8e-35, still a normal float). */
+static inline __attribute__((always_inline)) float exp_minus(float y) {
+  const float t = (y < 80.f ? y : 80.f) * 1.44269504f; /* log2 e */
+  /* floorf, not a bare (int) cast: gcc 12 keeps the cast of a float
+   * that could be out of range as control flow and leaves the loop
+   * scalar; t + 0.5 >= 0, so both round the same. */
+  const int k = (int)__builtin_floorf(t + 0.5f);
+  const float g = (t - (float)k) * -0.693147181f; /* -f ln 2 */
+  const float poly =
+      1.f + g * (1.f + g * (0.5f + g * (1.f / 6 + g * (1.f / 24 +
+                                                      g * (1.f / 120 + g * (1.f / 720))))));
+  union { int i; float f; } scale = {(127 - k) << 23}; /* 2^-k */
+  return poly * scale.f;
+}
+
+/* truncation.h's factors at x = r / (2 r_s) in float: erfc(x) by
+ * Abramowitz & Stegun (1964) 7.1.26, absolute error below 1.5e-7 - against
+ * the FMM's 1e-3 errors and at most 1e-5 of the force factor at the
+ * tree's cut-off x = 2.25 (where the factor is 0.017). */
+static inline __attribute__((always_inline)) void
+truncation_factors_float(float x, float *pot, float *force) {
+  const float e = exp_minus(x * x), t = 1.f / (1.f + 0.3275911f * x);
+  const float erfc_x =
+      t * (0.254829592f +
+           t * (-0.284496736f + t * (1.421413741f + t * (-1.453152027f + t * 1.061405429f)))) *
+      e;
+  *pot = erfc_x;
+  *force = erfc_x + 1.12837917f * x * e; /* 2 / sqrt(pi) */
+}
+
 /* softening.h's pair kernel without its branch: *f such that
  * a = -m f dx, *phi such that the potential is -m phi.  Both branches are
  * computed and one selected, so every term must stay finite: r2 gets a
@@ -97,10 +131,10 @@ pair_kernel(float r2, float h_inv, int truncated, double r_s, float *f,
   *f = u_raw < 1.f ? f_soft : r_inv * r_inv * r_inv;
   *phi = u_raw < 1.f ? p_soft : r_inv;
   if (truncated) {
-    double pot_factor, force_factor;
-    truncation_factors(r, r_s, &pot_factor, &force_factor);
-    *f *= (float)force_factor;
-    *phi *= (float)pot_factor;
+    float pot_factor, force_factor;
+    truncation_factors_float(r * (float)(0.5 / r_s), &pot_factor, &force_factor);
+    *f *= force_factor;
+    *phi *= pot_factor;
   }
 }
 

@@ -3,7 +3,8 @@
  * A rebuild (1) wraps positions into the periodic box, or takes the
  * particles' extent as an open box, (2) chooses the top grid so a cell is at
  * least SPACE_REBUILD_MARGIN times the largest kernel support, capped at
- * Scheduler:max_top_level_cells per side, (3) orders the particles by top
+ * Scheduler:max_top_level_cells per side and, with gravity, at about
+ * SPACE_GRAVITY_TOP_PARTICLES gparts per cell, (3) orders the particles by top
  * cell with a counting sort, and (4) splits each cell into octants while it
  * holds more than Scheduler:cell_split_size particles and the octants stay
  * SPACE_REBUILD_MARGIN times wider than its particles' supports.  The
@@ -80,7 +81,7 @@ struct cell *space_top_neighbour(const struct space *s, int i, int j, int k,
   return cj;
 }
 
-static void wrap_position(const struct space *s, double *x) {
+void space_wrap_position(const struct space *s, double x[3]) {
   for (int d = 0; d < 3; d++) {
     double rel = x[d] - s->origin[d];
     if (rel < 0 || rel >= s->dim[d]) {
@@ -100,8 +101,8 @@ static void extend_bounds(const double *x, double lo[3], double hi[3]) {
 
 static void wrap_or_bound(struct space *s) {
   if (s->periodic) {
-    for (size_t p = 0; p < s->nr_parts; p++) wrap_position(s, s->parts[p].x);
-    for (size_t g = 0; g < s->nr_gparts; g++) wrap_position(s, s->gparts[g].x);
+    for (size_t p = 0; p < s->nr_parts; p++) space_wrap_position(s, s->parts[p].x);
+    for (size_t g = 0; g < s->nr_gparts; g++) space_wrap_position(s, s->gparts[g].x);
     return;
   }
   double lo[3] = {DBL_MAX, DBL_MAX, DBL_MAX}, hi[3] = {-DBL_MAX, -DBL_MAX, -DBL_MAX};
@@ -120,11 +121,20 @@ static float max_h(const struct part *p, size_t n) {
   return h;
 }
 
+/* The most top cells per side gravity wants: about
+ * SPACE_GRAVITY_TOP_PARTICLES gparts per top cell (see space.h), at least
+ * the periodic minimum; no limit without gravity. */
+static double gravity_top_cells(const struct space *s) {
+  if (!s->nr_gparts) return HUGE_VAL;
+  double n = floor(cbrt((double)s->nr_gparts / SPACE_GRAVITY_TOP_PARTICLES));
+  return fmax(n, s->periodic ? SPACE_MIN_PERIODIC_CELLS : 1);
+}
+
 static int choose_top_grid(struct space *s, struct sph_error *e) {
   double support = SPACE_REBUILD_MARGIN * s->kernel_gamma * max_h(s->parts, s->nr_parts);
   for (int d = 0; d < 3; d++) {
     double n = support > 0 ? floor(s->dim[d] / support) : s->max_top_cells;
-    n = fmin(n, s->max_top_cells);
+    n = fmin(fmin(n, s->max_top_cells), gravity_top_cells(s));
     s->cdim[d] = n < 1 ? 1 : (int)n;
     if (s->periodic && s->cdim[d] < SPACE_MIN_PERIODIC_CELLS)
       return sph_fail(e,

@@ -49,11 +49,22 @@ struct space {
  * cells. */
 #define SPACE_GRAVITY_REBUILD_DRIFT 0.5
 
+/* With gravity the top grid has at most about this many gparts per cell
+ * on average: the top cells' pair and long-range decisions cost the square
+ * of their number each step (all pairs are examined), while the tree below
+ * a top cell walks its own interactions.  A uniform sphere of 4096 gparts
+ * on the default 12^3 grid ran 50 times slower per step than on 3^3. */
+#define SPACE_GRAVITY_TOP_PARTICLES 1000
+
 /* Sorts the particles into cells (reordering parts and xparts), wrapping
  * positions into a periodic box first.  Fails (with a message naming the
  * smoothing length) when a periodic box is too small for 3 cells of the
  * largest support per side, and on out-of-memory. */
 int space_rebuild(struct space *s, struct sph_error *e);
+
+/* Brings x into [origin, origin + dim) of a periodic box (particles drift
+ * out of it between rebuilds; outputs show them inside). */
+void space_wrap_position(const struct space *s, double x[3]);
 
 /* Whether the cells must be rebuilt before the next step: some particle's
  * support plus the largest drifts since the rebuild exceeds the width of the

@@ -1,0 +1,253 @@
+#!/usr/bin/python3
+"""test_gravity_runs.py - the swiftsph program's self-gravity, end to end.
+
+Usage: test_gravity_runs.py PATH/TO/swiftsph
+
+Each case runs the program in a fresh directory:
+
+1. A two-body orbit (equal masses 1/2, G = 1, semi-major axis 1,
+   eccentricity 0.5, period 2 pi) for five periods from an IC file with
+   PartType1 only: after every period the separation vector is back near
+   its start (the phase error of the integrator) at the pericentre
+   distance, and the total energy of statistics.txt stays at its start.
+2. A uniform periodic lattice of dark matter (16^3 in a unit box, 32^3
+   mesh) feels no force: every particle's Accelerations (tree + mesh) in
+   the first snapshot is zero to the accuracy of the method.
+3. The force checks (--gravity-force-checks, exact forces by direct and
+   Ewald summation) of the first step of each gravity scene at a low
+   resolution, against bounds from their measured errors.
+
+Prints one line per case; exits 1 if any failed, 77 (skipped) without
+numpy and h5py.
+"""
+import math
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+try:
+    import h5py
+    import numpy as np
+except ImportError as missing:
+    print("skipped: %s" % missing)
+    sys.exit(77)  # ctest's SKIP_RETURN_CODE
+
+PERIOD = 2 * math.pi
+ORBITS = 5
+
+# Two-body orbit.  The KDK leapfrog's steps sqrt(2 eta eps / |a|) - here
+# 3.8e-3 at pericentre to ~1.5e-2 at apocentre, ~1/600 of the period -
+# keep the energy to O((dt/P)^2): measured within 4.9e-5 of its start over
+# the five orbits (bound 2e-4).  Steps that follow |a| on power-of-two bins
+# are not time-symmetric, so the orbit's phase drifts: measured, the
+# pericentre comes 6.3e-5 of a period late per orbit, 7.2e-4 a of
+# separation at the pericentre speed, growing linearly (3.6e-3 a after
+# five); the bound allows 3.5e-3 a per orbit.  The distance at pericentre
+# (the orbit's shape) stays 0.5 to 9e-6 (bound 1e-4).  A wrong force law, a
+# missed kick or a doubled one moves the orbit by O(1e-2) within a period.
+ORBIT_PHASE_BOUND_PER_ORBIT = 3.5e-3
+ORBIT_PERICENTRE_BOUND = 1e-4
+ORBIT_ENERGY_BOUND = 2e-4
+
+# Lattice: by symmetry every particle's exact force is zero; what is left
+# is the method's error: the tree's M2L approximations (theta 0.7, ~1e-3 of
+# each interaction) do not cancel exactly between the ~100 neighbours
+# within its cut-off, and the mesh's share cancels to rounding.  Measured:
+# the largest |a| is 2.2e-3 of the force scale G m / spacing^2 of one
+# neighbour; the bound allows 1e-2, while one missing or doubled neighbour
+# cell gives O(1) of the scale.
+LATTICE_BOUND = 1e-2
+
+# Force checks at low resolution (first step: the geometric MAC at the
+# default theta 0.7): (scene, extra -P values, every, bounds on the median
+# and the 99th percentile of |a - a_exact| / |a_exact|).  Measured
+# (median, 99th): plummer 1.0e-4, 5.0e-3; evrard 2.0e-4, 1.5e-3;
+# cold-collapse 3.5e-4, 3.6e-3; clustered-box 3.0e-5, 3.3e-4 (a 64^3 mesh
+# for 16^3 particles: the tree's share is small).  The bounds are about
+# twice those, so that a real loss of accuracy (a factor of several, as
+# from a wrong expansion term or a missing interaction) fails.
+SCENE_CHECKS = [
+    ("plummer", ["Scene:resolution:16"], 2, 2e-4, 1e-2),
+    ("evrard", ["Scene:resolution:16"], 2, 4e-4, 3e-3),
+    ("cold-collapse", ["Scene:resolution:16"], 2, 7e-4, 8e-3),
+    ("clustered-box", ["Scene:resolution:16", "Scene:clumps:4"], 2, 6e-5, 7e-4),
+]
+
+
+def run(program, args, directory, timeout=600):
+    result = subprocess.run([program] + args, cwd=directory,
+                            capture_output=True, text=True, timeout=timeout)
+    if result.returncode != 0:
+        raise RuntimeError("swiftsph %s: exit %d: %s" % (
+            " ".join(args), result.returncode, result.stderr.strip()))
+    return result.stdout
+
+
+def write_dark_matter_ics(path, x, v, m, box):
+    """A SWIFT/Gadget IC file with PartType1 only."""
+    n = len(m)
+    with h5py.File(path, "w") as f:
+        h = f.create_group("Header")
+        h.attrs["BoxSize"] = np.full(3, box, dtype=np.float64)
+        h.attrs["NumPart_ThisFile"] = np.array([0, n, 0, 0, 0, 0, 0], np.int64)
+        h.attrs["NumPart_Total"] = np.array([0, n, 0, 0, 0, 0, 0], np.uint32)
+        h.attrs["NumPart_Total_HighWord"] = np.zeros(7, np.uint32)
+        h.attrs["MassTable"] = np.zeros(7, np.float64)
+        h.attrs["Flag_Entropy_ICs"] = np.zeros(7, np.uint32)
+        h.attrs["NumFilesPerSnapshot"] = np.array([1], np.int32)
+        h.attrs["Dimension"] = np.array([3], np.int32)
+        g = f.create_group("PartType1")
+        g["Coordinates"] = np.asarray(x, np.float64)
+        g["Velocities"] = np.asarray(v, np.float32)
+        g["Masses"] = np.asarray(m, np.float32)
+        g["ParticleIDs"] = np.arange(1, n + 1, dtype=np.int64)
+
+
+def write_params(path, text):
+    with open(path, "w") as f:
+        f.write(text)
+
+
+def two_body(program, directory):
+    e, a = 0.5, 1.0
+    r_p = a * (1 - e)
+    v_p = math.sqrt((1 + e) / (a * (1 - e)))  # relative speed, G M = 1
+    centre = 5.0  # the open box is the particles' extent: any place works
+    x = [[centre - r_p / 2, centre, centre], [centre + r_p / 2, centre, centre]]
+    v = [[0, -v_p / 2, 0], [0, v_p / 2, 0]]
+    write_dark_matter_ics(os.path.join(directory, "ics.hdf5"), x, v,
+                          [0.5, 0.5], 10.0)
+    write_params(os.path.join(directory, "params.yml"), """\
+PhysicalConstants:
+  G: 1
+Gravity:
+  max_physical_DM_softening: 1e-3
+TimeIntegration:
+  time_end: %r
+  dt_max: 0.05
+Snapshots:
+  basename: orbit
+  delta_time: %r
+Statistics:
+  delta_time: %r
+InitialConditions:
+  file_name: ics.hdf5
+  periodic: 0
+""" % (ORBITS * PERIOD, PERIOD, PERIOD / 8))
+    run(program, ["--self-gravity", "-t", "1", "params.yml"], directory)
+    phase, pericentre = 0.0, 0.0
+    for k in range(1, ORBITS + 1):
+        with h5py.File(os.path.join(directory, "orbit_%04d.hdf5" % k), "r") as f:
+            ids = f["PartType1/ParticleIDs"][:]
+            pos = f["PartType1/Coordinates"][:][np.argsort(ids)]
+        separation = pos[1] - pos[0]
+        phase = max(phase, np.linalg.norm(separation - [r_p, 0, 0]) / (a * k))
+        pericentre = max(pericentre, abs(np.linalg.norm(separation) - r_p) / a)
+    stats = np.loadtxt(os.path.join(directory, "statistics.txt"))
+    energy = stats[:, 8]
+    energy_drift = np.max(np.abs(energy / energy[0] - 1))
+    problems = []
+    if not phase <= ORBIT_PHASE_BOUND_PER_ORBIT:
+        problems.append("separation off by %.3g a per orbit (bound %g)"
+                        % (phase, ORBIT_PHASE_BOUND_PER_ORBIT))
+    if not pericentre <= ORBIT_PERICENTRE_BOUND:
+        problems.append("pericentre distance off by %.3g a (bound %g)"
+                        % (pericentre, ORBIT_PERICENTRE_BOUND))
+    if not energy_drift <= ORBIT_ENERGY_BOUND:
+        problems.append("energy off by %.3g (bound %g)"
+                        % (energy_drift, ORBIT_ENERGY_BOUND))
+    return problems, ("separation %.3g a per orbit, pericentre %.3g a, energy %.3g"
+                      % (phase, pericentre, energy_drift))
+
+
+def lattice(program, directory):
+    n = 16
+    grid = (np.arange(n) + 0.5) / n
+    x = np.stack(np.meshgrid(grid, grid, grid, indexing="ij"), -1).reshape(-1, 3)
+    m = np.full(len(x), 1.0 / len(x))
+    write_dark_matter_ics(os.path.join(directory, "ics.hdf5"), x,
+                          np.zeros_like(x), m, 1.0)
+    write_params(os.path.join(directory, "params.yml"), """\
+PhysicalConstants:
+  G: 1
+Gravity:
+  max_physical_DM_softening: 0.01
+  mesh_side_length: 32
+TimeIntegration:
+  time_end: 1
+  dt_max: 0.01
+Snapshots:
+  basename: lattice
+  delta_time: 1
+  accelerations: 1
+Statistics:
+  delta_time: 1
+InitialConditions:
+  file_name: ics.hdf5
+  periodic: 1
+""")
+    run(program, ["--self-gravity", "-t", "2", "-n", "1", "params.yml"], directory)
+    with h5py.File(os.path.join(directory, "lattice_0000.hdf5"), "r") as f:
+        acc = f["PartType1/Accelerations"][:]
+    scale = m[0] / (1.0 / n) ** 2  # G m / spacing^2, G = 1
+    worst = np.max(np.linalg.norm(acc, axis=1)) / scale
+    problems = [] if worst <= LATTICE_BOUND else [
+        "largest |a| %.3g of G m / spacing^2 (bound %g)" % (worst, LATTICE_BOUND)]
+    return problems, "largest |a| %.3g of G m / spacing^2" % worst
+
+
+SUMMARY = re.compile(r"median ([0-9.e+-]+), 90% ([0-9.e+-]+), 99% ([0-9.e+-]+);")
+
+
+def scene_checks(program, directory, scene, overrides, every, median_bound,
+                 p99_bound):
+    args = ["--scene", scene, "-t", "2", "-n", "1",
+            "--gravity-force-checks", str(every)]
+    for o in overrides:
+        args += ["-P", o]
+    out = run(program, args, directory)
+    line = next((l for l in out.splitlines() if "force checks step 0" in l), "")
+    found = SUMMARY.search(line)
+    if not found:
+        return ["no force-check summary in the output"], out.strip()[-200:]
+    median, p99 = float(found.group(1)), float(found.group(3))
+    problems = []
+    if not median <= median_bound:
+        problems.append("median %.3g > %g" % (median, median_bound))
+    if not p99 <= p99_bound:
+        problems.append("99th percentile %.3g > %g" % (p99, p99_bound))
+    if not os.path.exists(os.path.join(directory, "gravity_checks_step0000.txt")):
+        problems.append("no gravity_checks_step0000.txt")
+    return problems, "median %.3g, 99%% %.3g" % (median, p99)
+
+
+def report(name, problems, detail):
+    print("%-4s %-24s %s" % ("FAIL" if problems else "ok", name, detail))
+    for p in problems:
+        print("     -> %s" % p)
+    return not problems
+
+
+def in_fresh_directory(fn, *args):
+    with tempfile.TemporaryDirectory() as directory:
+        try:
+            return fn(*args[:1], directory, *args[1:])
+        except (RuntimeError, OSError, subprocess.TimeoutExpired) as e:
+            return [str(e)], ""
+
+
+def main():
+    program = os.path.abspath(sys.argv[1])
+    ok = report("two-body orbit", *in_fresh_directory(two_body, program))
+    ok &= report("periodic lattice", *in_fresh_directory(lattice, program))
+    for scene, overrides, every, median, p99 in SCENE_CHECKS:
+        ok &= report("force checks " + scene,
+                     *in_fresh_directory(scene_checks, program, scene,
+                                         overrides, every, median, p99))
+    sys.exit(0 if ok else 1)
+
+
+if __name__ == "__main__":
+    main()
