@@ -10,17 +10,21 @@
  * decision it takes is the one its tasks take.  Per top cell T with active
  * gparts:
  *
- *   drift(T) -> self(T), pair(T, T'), long_range(T) -> down(T) -> kick2(T)
+ *   drift(T) -> self and pair tasks in T, long_range(T) -> down(T) -> kick2(T)
  *   drift(T) -> mesh(T) -> kick2(T)                    (periodic boxes)
  *
- * - Two top cells interact by a pair task when their multipoles are not
- *   accepted (gravity_top_pair_kind: the task walks both trees), by one
- *   M2L in each active one's long-range task when they are, or not at all
- *   in a periodic box beyond the tree's cut-off.
- * - self, pair, long_range and mesh write their top cells' gparts and
- *   local fields: they lock the cells' gravity resources, one per top cell
- *   (the tree walks stay inside a task).  The hydro resources are others:
- *   hydro and gravity tasks on one cell run at the same time.
+ * - Two top cells interact by pair tasks when their multipoles are not
+ *   accepted (gravity_top_pair_kind), by one M2L in each active one's
+ *   long-range task when they are, or not at all in a periodic box beyond
+ *   the tree's cut-off.  A pair or self interaction of cells with more than
+ *   GRAVITY_TASK_SPLIT gparts becomes its children's (as hydro's do), so
+ *   that no task holds a large share of the step; a pair task on smaller
+ *   cells walks both trees (M2L where accepted, P2P in the leaves).
+ * - self, pair, long_range and mesh write their cells' gparts and local
+ *   fields: they lock the cells' gravity resources, which form the octree
+ *   down to the task level (a task on a parent excludes those on its
+ *   children).  The hydro resources are others: hydro and gravity tasks on
+ *   one cell run at the same time.
  * - Every gravity task waits for its cells' drifts, which by then find
  *   the particles where before_graph put them: they only ready the gas
  *   for hydro's loops. */
@@ -56,60 +60,112 @@ static void mark_touched(const struct engine *e, char *touched) {
     if (e->space.top[t].grav.count) touched[t] = 1;
 }
 
+/* A cell whose interactions are split into its children's tasks: one
+ * task on a cell this large would hold its resource - and all tasks of
+ * the cells it conflicts with - for too long (a Plummer sphere's central
+ * top cell held 60% of a step's work; the scaling model's bound at 2
+ * threads was 0.83).  Below, one task walks the tree. */
+#define GRAVITY_TASK_SPLIT 4000
+
+static int splits(const struct cell *c) {
+  return c->split && c->grav.count > GRAVITY_TASK_SPLIT;
+}
+
+static int add_resources_below(struct engine *e, struct cell *c,
+                               qsched_res_t parent, int owner) {
+  c->grav.res = qsched_addres(e->sched, owner, parent);
+  if (c->grav.res < 0) return -1;
+  if (splits(c))
+    for (int k = 0; k < 8; k++)
+      if (add_resources_below(e, c->progeny[k], c->grav.res, owner)) return -1;
+  return 0;
+}
+
 static int add_resources(struct engine *e, struct cell *T, int owner) {
-  T->grav.res = T->grav.count ? qsched_addres(e->sched, owner, QSCHED_RES_NONE)
-                              : -1;
-  return T->grav.count && T->grav.res < 0 ? -1 : 0;
+  return T->grav.count ? add_resources_below(e, T, QSCHED_RES_NONE, owner) : 0;
+}
+
+static int active(const struct engine *e, const struct cell *c) {
+  return c->grav.count && cell_is_active_gravity(c, e->ti_current);
+}
+
+/* One task of `type` on c (and cj), locking their resources, between the
+ * drifts and the down tasks of their top cells. */
+static int add_interaction_task(struct engine *e, int type, struct cell *ci,
+                                struct cell *cj, const double *shift) {
+  qsched_task_t t = graph_add_task(e, type, ci, cj, 0, shift);
+  if (t < 0 || graph_lock(e, t, ci->grav.res) ||
+      graph_depend(e, ci->top->t_drift, t) ||
+      graph_depend(e, t, ci->top->grav.t_down))
+    return -1;
+  return cj && (graph_lock(e, t, cj->grav.res) ||
+                graph_depend(e, cj->top->t_drift, t) ||
+                graph_depend(e, t, cj->top->grav.t_down));
+}
+
+/* The interactions between ci and cj (distinct cells, at least one
+ * active): nothing beyond the periodic cut-off, nothing for two top cells
+ * whose multipoles are accepted (their long-range tasks do it), the
+ * children's pairs when the cells are not accepted and large, else one
+ * pair task. */
+static int add_pairs(struct engine *e, struct cell *ci, struct cell *cj) {
+  if (!ci->grav.count || !cj->grav.count || (!active(e, ci) && !active(e, cj)))
+    return 0;
+  double shift[3];
+  enum gravity_top_kind kind = gravity_top_pair_kind(&e->grav, &e->space, ci, cj, shift);
+  if (kind == GRAVITY_TOP_NONE ||
+      (kind == GRAVITY_TOP_LONG_RANGE && ci->top == ci && cj->top == cj))
+    return 0;
+  if (kind == GRAVITY_TOP_PAIR && (splits(ci) || splits(cj))) {
+    struct cell *big = splits(ci) && (!splits(cj) || ci->grav.count >= cj->grav.count)
+                           ? ci
+                           : cj;
+    struct cell *other = big == ci ? cj : ci;
+    for (int k = 0; k < 8; k++)
+      if (add_pairs(e, big->progeny[k], other)) return -1;
+    return 0;
+  }
+  return add_interaction_task(e, TASK_GRAV_PAIR, ci, cj, shift);
+}
+
+/* The interactions within c: its children's and their pairs' when c is
+ * large, else one self task. */
+static int add_selfs(struct engine *e, struct cell *c) {
+  if (!active(e, c)) return 0;
+  if (!splits(c)) return add_interaction_task(e, TASK_GRAV_SELF, c, NULL, NULL);
+  for (int k = 0; k < 8; k++)
+    if (add_selfs(e, c->progeny[k])) return -1;
+  for (int k = 0; k < 8; k++)
+    for (int l = k + 1; l < 8; l++)
+      if (add_pairs(e, c->progeny[k], c->progeny[l])) return -1;
+  return 0;
 }
 
 static int add_cell_tasks(struct engine *e, struct cell *T, int touched,
                           struct module_ends *ends) {
   struct cell_gravity *g = &T->grav;
-  const int active = touched && g->count > 0 &&
-                     cell_is_active_gravity(T, e->ti_current);
-  if (graph_add_cell_task(e, active, TASK_GRAV_LONG_RANGE, T, &g->t_long_range) ||
-      graph_add_cell_task(e, active && e->mesh, TASK_GRAV_MESH, T, &g->t_mesh) ||
-      graph_add_cell_task(e, active, TASK_GRAV_DOWN, T, &g->t_down))
+  const int is_active = touched && active(e, T);
+  if (graph_add_cell_task(e, is_active, TASK_GRAV_LONG_RANGE, T, &g->t_long_range) ||
+      graph_add_cell_task(e, is_active && e->mesh, TASK_GRAV_MESH, T, &g->t_mesh) ||
+      graph_add_cell_task(e, is_active, TASK_GRAV_DOWN, T, &g->t_down))
     return -1;
   ends->entry[0] = g->t_long_range;
   ends->entry[1] = g->t_mesh;
   ends->exit[0] = g->t_down;
   ends->exit[1] = g->t_mesh;
-  if (!active) return 0;
-  qsched_task_t self = graph_add_task(e, TASK_GRAV_SELF, T, NULL, 0, NULL);
-  return self < 0 || graph_lock(e, self, g->res) ||
-         graph_lock(e, g->t_long_range, g->res) ||
-         (g->t_mesh >= 0 && graph_lock(e, g->t_mesh, g->res)) ||
-         graph_depend(e, T->t_drift, self) || graph_depend(e, self, g->t_down) ||
-         graph_depend(e, g->t_long_range, g->t_down);
+  return is_active &&
+         (graph_lock(e, g->t_long_range, g->res) ||
+          (g->t_mesh >= 0 && graph_lock(e, g->t_mesh, g->res)) ||
+          graph_depend(e, g->t_long_range, g->t_down));
 }
 
-static int add_pair(struct engine *e, struct cell *ci, struct cell *cj,
-                    const double shift[3]) {
-  qsched_task_t t = graph_add_task(e, TASK_GRAV_PAIR, ci, cj, 0, shift);
-  return t < 0 || graph_lock(e, t, ci->grav.res) ||
-         graph_lock(e, t, cj->grav.res) || graph_depend(e, ci->t_drift, t) ||
-         graph_depend(e, cj->t_drift, t) || graph_depend(e, t, ci->grav.t_down) ||
-         graph_depend(e, t, cj->grav.t_down);
-}
-
-/* The pair tasks between top cells whose multipoles are not accepted. */
+/* The self and pair tasks of the step. */
 static int add_interactions(struct engine *e) {
   struct space *s = &e->space;
-  const integertime_t now = e->ti_current;
   for (int i = 0; i < s->nr_top; i++) {
-    struct cell *ci = &s->top[i];
-    if (!ci->grav.count) continue;
-    for (int j = i + 1; j < s->nr_top; j++) {
-      struct cell *cj = &s->top[j];
-      if (!cj->grav.count ||
-          (!cell_is_active_gravity(ci, now) && !cell_is_active_gravity(cj, now)))
-        continue;
-      double shift[3];
-      if (gravity_top_pair_kind(&e->grav, s, ci, cj, shift) == GRAVITY_TOP_PAIR &&
-          add_pair(e, ci, cj, shift))
-        return -1;
-    }
+    if (add_selfs(e, &s->top[i])) return -1;
+    for (int j = i + 1; j < s->nr_top; j++)
+      if (add_pairs(e, &s->top[i], &s->top[j])) return -1;
   }
   return 0;
 }

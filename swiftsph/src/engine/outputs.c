@@ -159,6 +159,12 @@ static int task_dump(struct engine *e, struct sph_error *err) {
   int rc = qsched_write_timings(e->sched, path);
   if (rc != QSCHED_OK)
     return sph_fail(err, "%s: %s", path, qsched_strerror(rc));
+  /* the graph itself, with each task's cost (its time at the previous
+   * step, ns), for the scheduler suite's scaling model */
+  snprintf(path, sizeof path, "%s/task_graph-step%lld.txt", e->out.dir, e->step);
+  rc = qsched_write_graph(e->sched, path);
+  if (rc != QSCHED_OK)
+    return sph_fail(err, "%s: %s", path, qsched_strerror(rc));
   return 0;
 }
 
