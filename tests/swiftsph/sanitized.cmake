@@ -39,3 +39,6 @@ endfunction()
 sph_add_sanitized_test(test_interactions address,undefined)
 sph_add_sanitized_test(test_threads address,undefined)
 sph_add_sanitized_test(test_threads thread)
+# Gravity's and hydro's tasks together (evrard), and each module alone.
+sph_add_sanitized_test(test_physics_modules address,undefined)
+sph_add_sanitized_test(test_physics_modules thread)

@@ -16,6 +16,8 @@ Each case runs the program in a fresh directory:
 3. The force checks (--gravity-force-checks, exact forces by direct and
    Ewald summation) of the first step of each gravity scene at a low
    resolution, against bounds from their measured errors.
+4. 1 and 2 threads give the same gravitational accelerations to rounding
+   (the clustered box: tree and mesh, first snapshot).
 
 Prints one line per case; exits 1 if any failed, 77 (skipped) without
 numpy and h5py.
@@ -52,19 +54,18 @@ ORBIT_PERICENTRE_BOUND = 1e-4
 ORBIT_ENERGY_BOUND = 2e-4
 
 # Lattice: by symmetry every particle's exact force is zero; what is left
-# is the method's error: the tree's M2L approximations (theta 0.7, ~1e-3 of
-# each interaction) do not cancel exactly between the ~100 neighbours
-# within its cut-off, and the mesh's share cancels to rounding.  Measured:
-# the largest |a| is 2.2e-3 of the force scale G m / spacing^2 of one
-# neighbour; the bound allows 1e-2, while one missing or doubled neighbour
-# cell gives O(1) of the scale.
-LATTICE_BOUND = 1e-2
+# is rounding: the tree's and the mesh's float sums over the neighbours'
+# cancelling forces.  Measured: the largest |a| is 6.4e-7 of the force
+# scale G m / spacing^2 of one neighbour; the bound allows 1e-4, while one
+# missing or doubled neighbour cell gives O(1) of the scale (and an
+# expansion error of the tree's 1e-3 level, 1e-3).
+LATTICE_BOUND = 1e-4
 
 # Force checks at low resolution (first step: the geometric MAC at the
 # default theta 0.7): (scene, extra -P values, every, bounds on the median
 # and the 99th percentile of |a - a_exact| / |a_exact|).  Measured
 # (median, 99th): plummer 1.0e-4, 5.0e-3; evrard 2.0e-4, 1.5e-3;
-# cold-collapse 3.5e-4, 3.6e-3; clustered-box 3.0e-5, 3.3e-4 (a 64^3 mesh
+# cold-collapse 3.5e-4, 3.6e-3; clustered-box 4.4e-5, 3.4e-4 (a 64^3 mesh
 # for 16^3 particles: the tree's share is small).  The bounds are about
 # twice those, so that a real loss of accuracy (a factor of several, as
 # from a wrong expansion term or a missing interaction) fails.
@@ -72,7 +73,7 @@ SCENE_CHECKS = [
     ("plummer", ["Scene:resolution:16"], 2, 2e-4, 1e-2),
     ("evrard", ["Scene:resolution:16"], 2, 4e-4, 3e-3),
     ("cold-collapse", ["Scene:resolution:16"], 2, 7e-4, 8e-3),
-    ("clustered-box", ["Scene:resolution:16", "Scene:clumps:4"], 2, 6e-5, 7e-4),
+    ("clustered-box", ["Scene:resolution:16", "Scene:clumps:4"], 2, 1e-4, 7e-4),
 ]
 
 
@@ -198,6 +199,34 @@ InitialConditions:
     return problems, "largest |a| %.3g of G m / spacing^2" % worst
 
 
+# Threads: each particle's acceleration is a float sum over its tasks'
+# contributions, added in another order on 2 threads, so the last bits
+# differ: ~1e-7 of each term, and the terms of a particle add up to ~10
+# times its |a| at most where they cancel.  Measured: 2.4e-7 of |a| at
+# most (1 against 2 threads); bound 1e-5 - a race, or a lost or doubled
+# interaction, changes a by 1e-3 and more.
+THREADS_BOUND = 1e-5
+
+
+def accelerations(program, directory, threads):
+    run(program, ["--scene", "clustered-box", "-t", str(threads), "-n", "1",
+                  "-P", "Scene:resolution:16", "-P", "Scene:clumps:4",
+                  "-P", "Snapshots:accelerations:1",
+                  "-P", "Snapshots:basename:t%d" % threads], directory)
+    with h5py.File(os.path.join(directory, "t%d_0000.hdf5" % threads), "r") as f:
+        ids = f["PartType1/ParticleIDs"][:]
+        return f["PartType1/Accelerations"][:][np.argsort(ids)]
+
+
+def threads(program, directory):
+    a1 = accelerations(program, directory, 1)
+    a2 = accelerations(program, directory, 2)
+    worst = np.max(np.linalg.norm(a2 - a1, axis=1) / np.linalg.norm(a1, axis=1))
+    problems = [] if worst <= THREADS_BOUND else [
+        "|a_2 - a_1| / |a_1| up to %.3g (bound %g)" % (worst, THREADS_BOUND)]
+    return problems, "|a_2 - a_1| / |a_1| <= %.3g" % worst
+
+
 SUMMARY = re.compile(r"median ([0-9.e+-]+), 90% ([0-9.e+-]+), 99% ([0-9.e+-]+);")
 
 
@@ -246,6 +275,7 @@ def main():
         ok &= report("force checks " + scene,
                      *in_fresh_directory(scene_checks, program, scene,
                                          overrides, every, median, p99))
+    ok &= report("1 and 2 threads", *in_fresh_directory(threads, program))
     sys.exit(0 if ok else 1)
 
 

@@ -13,7 +13,8 @@
  * - a time step with a third of the particles inactive: the active ones
  *   get what they got with all active, the inactive ones nothing;
  * - a periodic box with clumps, truncated kernels, against the truncated
- *   pair force summed over the nearest images.
+ *   pair force summed over the nearest images closer than r_cut_max r_s
+ *   (the tree's reach), and its total force.
  * The octree is built here (split while a cell holds more than 400
  * gparts, the default Scheduler:cell_split_size) so the test depends only
  * on the gravity module.
@@ -200,9 +201,11 @@ static void plummer(struct gpart *g, int n, const double centre[3], double a,
 }
 
 /* Sum over j != i of the softened (and, r_s > 0, truncated) pair force of
- * the nearest image (box > 0: periodic side), in double precision. */
+ * the nearest image (box > 0: periodic side), in double precision; r_cut >
+ * 0: only the pairs closer than r_cut (the tree's reach). */
 static void direct_one(const struct gpart *g, int n, int i, double G,
-                       double r_s, double box, double a[3], double *pot) {
+                       double r_s, double r_cut, double box, double a[3],
+                       double *pot) {
   a[0] = a[1] = a[2] = *pot = 0.0;
   for (int j = 0; j < n; j++) {
     if (j == i) continue;
@@ -212,6 +215,7 @@ static void direct_one(const struct gpart *g, int n, int i, double G,
       if (box > 0.0) d[k] -= box * round(d[k] / box);
     }
     const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    if (r_cut > 0.0 && r2 >= r_cut * r_cut) continue;
     const double H = fmax(softening_support(g[i].epsilon),
                           softening_support(g[j].epsilon));
     double f, phi, fp = 1.0, ff = 1.0;
@@ -240,12 +244,13 @@ struct errors {
  * direct sums; the tree has reordered the gparts, so they are looked up
  * through by_id. */
 static struct errors measure(const struct gpart *g, int n, const int *sample,
-                             int m, double G, double r_s, double box) {
+                             int m, double G, double r_s, double r_cut,
+                             double box) {
   double *ea = malloc((size_t)m * sizeof *ea), *ep = malloc((size_t)m * sizeof *ep);
   for (int s = 0; s < m; s++) {
     const int i = sample[s];
     double a[3], pot;
-    direct_one(g, n, i, G, r_s, box, a, &pot);
+    direct_one(g, n, i, G, r_s, r_cut, box, a, &pot);
     double d2 = 0.0, a2 = 0.0;
     for (int k = 0; k < 3; k++) {
       d2 += (g[i].a_grav[k] - a[k]) * (g[i].a_grav[k] - a[k]);
@@ -319,18 +324,18 @@ static void test_plummer(void) {
    * interactions of random sign is far smaller. */
   struct gravity_props gp = open_props(GRAVITY_MAC_GEOMETRIC, 0.5, 0.0);
   force_loop(&gp, &t.s, 0);
-  report("Plummer 8192 geometric theta=0.5", measure(g, N, sample, N, 1.0, 0.0, 0.0),
+  report("Plummer 8192 geometric theta=0.5", measure(g, N, sample, N, 1.0, 0.0, 0.0, 0.0),
          3e-4, 3e-3);
   check("Plummer theta=0.5: |sum m a| / sum m|a|", momentum_residual(g, N), 1e-6);
   gp.theta_cr = 0.7;
   force_loop(&gp, &t.s, 0);
-  report("Plummer 8192 geometric theta=0.7", measure(g, N, sample, N, 1.0, 0.0, 0.0),
+  report("Plummer 8192 geometric theta=0.7", measure(g, N, sample, N, 1.0, 0.0, 0.0, 0.0),
          1.5e-3, 1.5e-2);
   check("Plummer theta=0.7: |sum m a| / sum m|a|", momentum_residual(g, N), 1e-6);
   /* the last loop left a_grav: a_grav_prev of the adaptive criterion */
   gp = open_props(GRAVITY_MAC_ADAPTIVE, 0.7, 1e-3);
   force_loop(&gp, &t.s, 0);
-  report("Plummer 8192 adaptive eps_fmm=1e-3", measure(g, N, sample, N, 1.0, 0.0, 0.0),
+  report("Plummer 8192 adaptive eps_fmm=1e-3", measure(g, N, sample, N, 1.0, 0.0, 0.0, 0.0),
          3e-4, 2e-3);
   check("Plummer adaptive: |sum m a| / sum m|a|", momentum_residual(g, N), 1e-6);
   free(sample);
@@ -418,11 +423,19 @@ static void test_periodic(void) {
   force_loop(&gp, &t.s, 0);
   int *sample = malloc(N * sizeof *sample);
   all_indices(sample, N);
-  /* The tree also leaves out pairs beyond r_cut_max r_s, where the
-   * truncated force is below 1.8% of Newton's; with the expansion errors
-   * the measured values get a margin of ~2. */
-  report("periodic truncated, theta=0.7", measure(g, N, sample, N, 1.0, gp.r_s, 1.0),
-         2e-3, 2e-2);
+  /* Against the truncated sum over the pairs within r_cut_max r_s, what
+   * the tree computes (the P2P leaves out every pair beyond, truncation.h):
+   * this bounds the expansions' errors alone; what the cut-off itself
+   * leaves out is the full run's force checks' business (against Ewald).
+   * Measured: median 2.2e-7, 99th percentile 2.0e-6 (within r_cut the
+   * truncated expansion converges slowly, so nearly every interaction is a
+   * float P2P, ~1e-6); the bounds leave a factor 100 for M2L that a looser
+   * criterion may accept, still below the 1e-3 class of the open tests. */
+  report("periodic truncated, theta=0.7",
+         measure(g, N, sample, N, 1.0, gp.r_s, gp.r_cut_max * gp.r_s, 1.0),
+         2e-5, 2e-4);
+  /* all active: mutual M2L and P2P, pairs cut for both sides alike */
+  check("periodic: |sum m a| / sum m|a|", momentum_residual(g, N), 1e-6);
   free(sample);
   tree_free(&t);
   free(g);
@@ -466,7 +479,7 @@ static int benchmark(int n, double theta, int split_size) {
   enum { M = 2000 };
   int sample[M];
   for (int s = 0; s < M; s++) sample[s] = rand() % n;
-  const struct errors err = measure(g, n, sample, M, 1.0, 0.0, 0.0);
+  const struct errors err = measure(g, n, sample, M, 1.0, 0.0, 0.0, 0.0);
   printf("N=%d split=%d %s=%g: %.3f s CPU per force loop (1 thread); rel |da| median %.2e, "
          "99th pct %.2e; rel |dphi| median %.2e\n",
          n, split_size, theta > 0.0 ? "theta" : "eps_fmm", fabs(theta), per_loop, err.median,

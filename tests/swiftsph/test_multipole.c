@@ -14,7 +14,9 @@
  * than the potential's r / (r - rho)).  The derivative tensors of the
  * truncated kernel are checked against finite differences of the order
  * below, and the P2P loops against softening.h and truncation.h summed in
- * double precision.  Prints each measured error next to its bound. */
+ * double precision, with and without a cut-off that leaves most pairs out
+ * (the periodic tree's r_cut_max r_s).  Prints each measured error next to
+ * its bound. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -373,15 +375,20 @@ static void test_derivatives(double r_s, const char *label) {
 }
 
 /* Double-precision P2P of softening.h over all pairs (nearest image not
- * needed: the test clouds are compact), H = max of the pair. */
-static void direct_softened(const struct gpart *g, int n, int i, double r_s,
-                            double a[3], double *pot) {
+ * needed: the test clouds are compact), H = max of the pair; r_cut > 0:
+ * only the pairs closer than r_cut.  Returns 1 when some pair lies within
+ * 1e-5 (relative) of r_cut: the float kernel may then decide either way. */
+static int direct_softened(const struct gpart *g, int n, int i, double r_s,
+                           double r_cut, double a[3], double *pot) {
+  int edge = 0;
   a[0] = a[1] = a[2] = *pot = 0.0;
   for (int j = 0; j < n; j++) {
     if (j == i) continue;
     double d[3];
     for (int k = 0; k < 3; k++) d[k] = g[i].x[k] - g[j].x[k];
     const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    if (r_cut > 0.0 && fabs(sqrt(r2) - r_cut) < 1e-5 * r_cut) edge = 1;
+    if (r_cut > 0.0 && r2 >= r_cut * r_cut) continue;
     const double H = fmax(softening_support(g[i].epsilon),
                           softening_support(g[j].epsilon));
     double f, phi, fp = 1.0, ff = 1.0;
@@ -390,9 +397,13 @@ static void direct_softened(const struct gpart *g, int n, int i, double r_s,
     for (int k = 0; k < 3; k++) a[k] -= g[j].mass * f * ff * d[k];
     *pot -= g[j].mass * phi * fp;
   }
+  return edge;
 }
 
-static void test_p2p(double r_s, const char *label) {
+/* r_cut > 0: the cut-off's sorted windows and skipped rows (a cloud of
+ * radius 0.2 against r_cut 0.12 leaves out most pairs) must give the sum
+ * over the pairs within r_cut. */
+static void test_p2p(double r_s, double r_cut, int whole, const char *label) {
   enum { N = 700 }; /* more than one block of the kernel's buffers */
   struct gpart g[N];
   const double centre[3] = {0.5, 0.5, 0.5};
@@ -403,10 +414,15 @@ static void test_p2p(double r_s, const char *label) {
     g[i].ti_end = i % 5 ? now : now + 4;        /* every fifth inactive */
   }
   const double G = 2.5, shift[3] = {0.0, 0.0, 0.0};
-  /* all pairs: the first 300 as one slice (self), the rest as a pair */
-  gravity_p2p_self(G, r_s, g, 300, now);
-  gravity_p2p_self(G, r_s, g + 300, N - 300, now);
-  gravity_p2p_pair(G, r_s, g, 300, g + 300, N - 300, shift, now);
+  /* all pairs: the first 300 as one slice (self), the rest as a pair;
+   * with a cut-off also once as one self call of two blocks (512 + 188) */
+  if (whole) {
+    gravity_p2p_self(G, r_s, r_cut, g, N, now);
+  } else {
+    gravity_p2p_self(G, r_s, r_cut, g, 300, now);
+    gravity_p2p_self(G, r_s, r_cut, g + 300, N - 300, now);
+    gravity_p2p_pair(G, r_s, r_cut, g, 300, g + 300, N - 300, shift, now);
+  }
   double worst = 0.0, untouched = 0.0;
   for (int i = 0; i < N; i++) {
     if (!gpart_is_active(&g[i], now)) {
@@ -414,7 +430,7 @@ static void test_p2p(double r_s, const char *label) {
       continue;
     }
     double a_ref[3], pot_ref, a[3];
-    direct_softened(g, N, i, r_s, a_ref, &pot_ref);
+    if (direct_softened(g, N, i, r_s, r_cut, a_ref, &pot_ref)) continue;
     for (int k = 0; k < 3; k++) a[k] = g[i].a_grav[k] / G;
     worst = fmax(worst, rel_diff3(a, a_ref));
     worst = fmax(worst, fabs(g[i].potential / G - pot_ref) / fabs(pot_ref));
@@ -427,14 +443,16 @@ static void test_p2p(double r_s, const char *label) {
   check(what, untouched, 0.0);
 }
 
-/* All active: the mutual loops conserve momentum to float rounding. */
-static void test_p2p_momentum(void) {
+/* All active: the mutual loops conserve momentum to float rounding, also
+ * with truncated kernels and a cut-off that leaves pairs out (each pair is
+ * kept or dropped for both sides). */
+static void test_p2p_momentum(double r_s, double r_cut, const char *label) {
   enum { N = 600 };
   struct gpart g[N];
   const double centre[3] = {0, 0, 0}, shift[3] = {1.0, 0.0, 0.0};
   make_cloud(g, N, centre, 0.3, 0.02);
-  gravity_p2p_self(1.0, 0.0, g, N / 2, 0);
-  gravity_p2p_pair(1.0, 0.0, g, N / 2, g + N / 2, N / 2, shift, 0);
+  gravity_p2p_self(1.0, r_s, r_cut, g, N / 2, 0);
+  gravity_p2p_pair(1.0, r_s, r_cut, g, N / 2, g + N / 2, N / 2, shift, 0);
   double p[3] = {0, 0, 0}, scale = 0.0;
   for (int i = 0; i < N; i++) {
     for (int k = 0; k < 3; k++) p[k] += g[i].mass * (double)g[i].a_grav[k];
@@ -443,7 +461,9 @@ static void test_p2p_momentum(void) {
                               (double)g[i].a_grav[2] * g[i].a_grav[2]);
   }
   /* float accumulations: ~1e-7 relative per sum */
-  check("P2P mutual: |sum m a| / sum m|a|", norm3(p) / scale, 1e-6);
+  char what[96];
+  snprintf(what, sizeof what, "P2P mutual %s: |sum m a| / sum m|a|", label);
+  check(what, norm3(p) / scale, 1e-6);
 }
 
 static void test_mac(void) {
@@ -489,9 +509,13 @@ int main(void) {
   test_l2l();
   test_derivatives(0.0, "Newton");
   test_derivatives(0.4, "erfc r_s=0.4");
-  test_p2p(0.0, "Newton");
-  test_p2p(0.1, "truncated r_s=0.1");
-  test_p2p_momentum();
+  test_p2p(0.0, 0.0, 0, "Newton");
+  test_p2p(0.1, 0.0, 0, "truncated r_s=0.1");
+  test_p2p(0.1, 0.12, 0, "truncated, cut 0.12");
+  test_p2p(0.03, 0.06, 0, "truncated, cut 0.06");
+  test_p2p(0.03, 0.06, 1, "truncated, cut 0.06, one self");
+  test_p2p_momentum(0.0, 0.0, "Newton");
+  test_p2p_momentum(0.05, 0.15, "cut 0.15");
   test_mac();
   printf("%d failure(s)\n", failures);
   return failures ? 1 : 0;

@@ -7,7 +7,8 @@
  * no gas arrays at all.  Both: both kinds, one gpart per gas particle,
  * linked both ways (gpart.part and xpart.gpart name each other, and sit at
  * the same position).  Every check is exact: a stray task or array is a
- * failure, whatever its size. */
+ * failure, whatever its size.  Two threads, so that its sanitized builds
+ * (sanitized.cmake) see the modules' tasks run side by side. */
 #include <stdio.h>
 #include <string.h>
 
@@ -33,7 +34,7 @@ static int kind_of(int type) {
 /* Runs the first step of `scene` and counts its graph's tasks by kind. */
 static void first_step(struct app_run *run, const char *scene, int counts[KINDS]) {
   const char *overrides[] = {"Scene:resolution:8"};
-  phys_scene_start(run, scene, 1, overrides, 1);
+  phys_scene_start(run, scene, 2, overrides, 1);
   phys_engine_step(&run->engine);
   counts[HYDRO_TASKS] = counts[GRAVITY_TASKS] = 0;
   for (int i = 0; i < run->engine.graph.count; i++) {

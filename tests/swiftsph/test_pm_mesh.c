@@ -4,14 +4,16 @@
  *  - sinusoid: a lattice of one particle per cell whose masses carry a
  *    plane wave; the mesh's potential and acceleration at the particles
  *    against the analytic -4 pi G rho_k exp(-k^2 r_s^2) / k^2 (and its
- *    gradient), within the CIC transfer's worst case at that k, and against
- *    the exact transfer of CIC + 4-point difference for that lattice to
+ *    gradient), within the worst case over the cell of the PCS transfer
+ *    at that k, and against the exact transfer of PCS assignment and
+ *    interpolation (computed here from the B-spline) for that lattice to
  *    float rounding;
  *  - point mass: mesh + the short-range sum of truncation.h over the 27
  *    nearest images against the exact periodic force and potential of an
  *    Ewald sum (written here with its own splitting parameter), from 0.5
- *    to 12 mesh cells; and no self-force;
- *  - uniform lattice: no long-range force, the potential's constant;
+ *    to 12 mesh cells, at 32^3 and 64^3; no self-force; the mass's own
+ *    potential is its interaction with its images;
+ *  - uniform lattice: no long-range force, the potential's constants;
  *  - random particles: sum of m a is zero (momentum); 1 and 2 FFT threads
  *    agree; concurrent interpolation on two slices equals a serial one;
  *    interpolation adds and skips inactive gparts;
@@ -93,22 +95,32 @@ static int compute(struct pm_mesh *mesh, struct gpart *g, size_t count) {
 
 /* ---- sinusoid -------------------------------------------------------- */
 
-/* One particle per cell at (i + f) h: what CIC assignment, the sinc^-4
- * deconvolution and CIC interpolation do to a mode of k h = theta along
- * one axis.  Assignment multiplies the mode by (1 - f) + f e^{-i theta},
- * interpolation at the particles by its conjugate, and the Green's
- * function divides by sinc^4(theta / 2): a real factor. */
-static double cic_transfer(double f, double theta) {
-  const double s = 0.5 * theta;
-  const double sinc = s == 0.0 ? 1.0 : sin(s) / s;
-  return (1.0 - 2.0 * f * (1.0 - f) * (1.0 - cos(theta))) / pow(sinc, 4);
+/* The cubic B-spline (PCS) assignment function at s mesh cells: 4 - 6 s^2
+ * + 3 |s|^3 over 6 below one cell, (2 - |s|)^3 / 6 to two (Hockney &
+ * Eastwood 1988, chapter 5: the top hat convolved with itself 4 times). */
+static double pcs_kernel(double s) {
+  s = fabs(s);
+  if (s < 1.0) return (4.0 - 6.0 * s * s + 3.0 * s * s * s) / 6.0;
+  if (s < 2.0) return (2.0 - s) * (2.0 - s) * (2.0 - s) / 6.0;
+  return 0.0;
 }
 
-/* The 4-point difference's derivative of e^{i k x}, over the exact i k. */
-static double difference_transfer(double theta) {
-  return theta == 0.0
-             ? 1.0
-             : (8.0 * sin(theta) - sin(2.0 * theta)) / (6.0 * theta);
+/* One particle per cell at (i + f) h: what PCS assignment, the sinc^-8
+ * deconvolution and PCS interpolation do to a mode of k h = theta along
+ * one axis.  Assignment turns the particles' mode into the mesh's times
+ * T(f) = sum_q e^{i theta (q + f)} W(q + f) (q over the mesh points, W
+ * pcs_kernel), interpolation at the particles multiplies by T(f)^*, and
+ * the Green's function divides by sinc^8(theta / 2): a real factor. */
+static double pcs_transfer(double f, double theta) {
+  double re = 0.0, im = 0.0;
+  for (int q = -3; q <= 3; q++) {
+    const double w = pcs_kernel(q + f);
+    re += w * cos(theta * (q + f));
+    im += w * sin(theta * (q + f));
+  }
+  const double s = 0.5 * theta;
+  const double sinc = s == 0.0 ? 1.0 : sin(s) / s;
+  return (re * re + im * im) / pow(sinc, 8);
 }
 
 struct wave {
@@ -117,16 +129,31 @@ struct wave {
   double amplitude; /* of the mass modulation */
 };
 
-/* The worst |factor - 1| of a product of per-axis CIC transfers over where
- * the particle sits in its cell: each transfer lies between its values at
- * f = 1/2 and f = 0. */
-static double worst_cic_error(const double theta[3], double extra) {
-  double lo = extra, hi = extra;
+/* The worst |factor - 1| of a product of per-axis transfers over where the
+ * particle sits in its cell: the product's extremes are those of the
+ * (positive) factors', each found on a grid of 1000 places in the cell
+ * (the transfer is smooth in f: the grid misses its extremes by ~1e-6 of
+ * their distance from 1). */
+static double worst_transfer_error(const double theta[3]) {
+  double lo = 1.0, hi = 1.0;
   for (int a = 0; a < 3; a++) {
-    lo *= cic_transfer(0.5, theta[a]);
-    hi *= cic_transfer(0.0, theta[a]);
+    double amin = INFINITY, amax = -INFINITY;
+    for (int i = 0; i < 1000; i++) {
+      const double t = pcs_transfer(i / 1000.0, theta[a]);
+      amin = fmin(amin, t);
+      amax = fmax(amax, t);
+    }
+    lo *= amin;
+    hi *= amax;
   }
   return fmax(fabs(hi - 1.0), fabs(lo - 1.0));
+}
+
+/* What pm_mesh adds to a gpart's potential for its own mass: it removes
+ * the particle's long-range potential of itself, -G m erf(r / 2 r_s) / r
+ * at r = 0 (pm_mesh.c). */
+static double self_term(double G, double mass, double r_s) {
+  return G * mass / (sqrt(PI) * r_s);
 }
 
 static void check_wave(const struct wave *w, int side, double box, double G,
@@ -153,55 +180,53 @@ static void check_wave(const struct wave *w, int side, double box, double G,
   if (compute(mesh, g, count) == 0) pm_mesh_interpolate(mesh, g, (int)count, NOW);
 
   /* Analytic: phi = -4 pi G rho0 A cos(k.x) exp(-k^2 r_s^2) / k^2 + the
-   * zero-mean constant 4 pi G r_s^2 rho0; a = -grad phi. */
+   * zero-mean constant 4 pi G r_s^2 rho0; a = -grad phi.  The mesh also
+   * adds each particle's self_term. */
   const double phi_amp = 4.0 * PI * G * rho0 * w->amplitude *
                          truncation_mesh_filter(sqrt(w->k2), r_s) / w->k2;
   const double constant = 4.0 * PI * G * r_s * r_s * rho0;
   const double theta[3] = {w->k[0] * h, w->k[1] * h, w->k[2] * h};
   double transfer = 1.0;
-  for (int a = 0; a < 3; a++) transfer *= cic_transfer(f[a], theta[a]);
+  for (int a = 0; a < 3; a++) transfer *= pcs_transfer(f[a], theta[a]);
 
   double phi_err = 0.0, phi_exact_err = 0.0, acc_err = 0.0, acc_exact_err = 0.0;
   for (p = 0; p < count; p++) {
     const double *x = g[p].x;
     const double phase = w->k[0] * x[0] + w->k[1] * x[1] + w->k[2] * x[2];
     const double phi = -phi_amp * cos(phase);
-    phi_err = fmax(phi_err, fabs(g[p].potential - constant - phi) / phi_amp);
-    phi_exact_err = fmax(phi_exact_err, fabs(g[p].potential - constant -
-                                             phi * transfer) / phi_amp);
+    const double got = g[p].potential - constant -
+                       self_term(G, g[p].mass, r_s);
+    phi_err = fmax(phi_err, fabs(got - phi) / phi_amp);
+    phi_exact_err = fmax(phi_exact_err, fabs(got - phi * transfer) / phi_amp);
     for (int a = 0; a < 3; a++) {
       const double acc = -phi_amp * w->k[a] * sin(phase);
       const double scale = phi_amp * sqrt(w->k2);
       acc_err = fmax(acc_err, fabs(g[p].a_grav[a] - acc) / scale);
       acc_exact_err = fmax(acc_exact_err,
-                           fabs(g[p].a_grav[a] - acc * transfer *
-                                difference_transfer(theta[a])) / scale);
+                           fabs(g[p].a_grav[a] - acc * transfer) / scale);
     }
   }
-  /* Against the analytic field the error is what CIC and the difference
-   * do at this k, at worst over where particles sit in their cells (plus
-   * 1e-5 for float storage); the difference only lowers the acceleration,
-   * by difference_transfer of the largest k_a h. */
-  double theta_max = fmax(theta[0], fmax(theta[1], theta[2]));
-  const double phi_bound = worst_cic_error(theta, 1.0) + 1e-5;
-  const double acc_bound =
-      worst_cic_error(theta, difference_transfer(theta_max)) + 1e-5;
+  /* Against the analytic field the error is what PCS does at this k, at
+   * worst over where particles sit in their cells (plus 1e-5 for float
+   * storage); the gradient, taken in Fourier space, adds nothing. */
+  const double bound = worst_transfer_error(theta) + 1e-5;
   /* Against the lattice's exact transfer only rounding is left: floats
-   * (2^-24 relative to the field and its constant) and the double FFTs;
-   * 1e-5 of the amplitude is 100 times that. */
+   * (2^-24 relative to the field, its constant and the self term, which
+   * are below 4 amplitudes here) and the double FFTs; 1e-5 of the
+   * amplitude is 40 times that. */
   const double rounding_bound = 1e-5;
   char what[4][96];
   snprintf(what[0], 96, "sinusoid n=(%d,%d,%d): potential vs analytic",
            w->n[0], w->n[1], w->n[2]);
-  snprintf(what[1], 96, "sinusoid n=(%d,%d,%d): potential vs CIC transfer",
+  snprintf(what[1], 96, "sinusoid n=(%d,%d,%d): potential vs PCS transfer",
            w->n[0], w->n[1], w->n[2]);
   snprintf(what[2], 96, "sinusoid n=(%d,%d,%d): acceleration vs analytic",
            w->n[0], w->n[1], w->n[2]);
   snprintf(what[3], 96, "sinusoid n=(%d,%d,%d): acceleration vs transfer",
            w->n[0], w->n[1], w->n[2]);
-  expect_below(what[0], phi_err, phi_bound);
+  expect_below(what[0], phi_err, bound);
   expect_below(what[1], phi_exact_err, rounding_bound);
-  expect_below(what[2], acc_err, acc_bound);
+  expect_below(what[2], acc_err, bound);
   expect_below(what[3], acc_exact_err, rounding_bound);
   free(g);
   pm_mesh_free(mesh);
@@ -298,28 +323,64 @@ static void random_direction(double u[3]) {
 static const double distance_cells[DISTANCES] = {0.5, 0.75, 1, 1.5, 2,   2.5,
                                                  3,   4,    5, 6,   8,   12};
 
-/* The bound of the mesh's relative error at r cells from a point mass, as
- * a fraction of its own part of the field (of the force or the
- * potential).  Within a few cells, `near`: what CIC's windows do at
- * k ~ 1/r_s, where the long range's gradient lives: per axis the transfer
- * (cic_transfer) moves between cos^2/sinc^4 and 1/sinc^4 of k h / 2 with
- * the particle's place in its cell, -6% to +11% at k r_s = 1 (k h = 0.8):
- * 15% for the force (measured: up to 9%).  The potential weighs modes by
- * 1/k^2, so lower k (k r_s ~ 0.5: -1.5% to +2.7% per axis): 5% (measured
- * up to 2.8%).  Further out the interpolation's alias takes over: its
- * kernel G(k) W(k + 2 pi / h) ~ k_x^2 / k^2 at small k falls off only as
- * a power of r, leaving a relative error `tail` (h / r)^2; over 900 random
- * directions and positions at 32^3 and 64^3 the coefficient reached 1.15
- * for the force, 0.30 for the potential; 2 and 0.6 here.  (0.6 keeps the
- * zero-mean constant 4 pi G m r_s^2 / V checked: with the constant removed
- * from pm_mesh.c the error at 12 cells was 1.9 times the bound.) */
-static double mesh_error_bound(double r_cells, double near, double tail) {
-  return fmin(near, tail / (r_cells * r_cells));
+/* The bounds of the mesh's error against the Ewald sum at r mesh cells
+ * from a point mass, as fractions of the mesh's own part of the field:
+ * of the long range's force, and of its potential G m erf(r / 2 r_s) / r.
+ * PCS leaves aliases of relative size ((k h) / (2 pi - k h))^4 per axis
+ * for assignment and interpolation each, whose effect depends on where
+ * source and probe sit in their cells.  Measured over 768 probes per
+ * distance (32 sources x 24 directions, at 32^3 and again at 64^3; the
+ * table in docs/swiftsph/gravity_mesh.md), the force's worst was 3.0e-3
+ * within 2 cells, where k r_s ~ 1 carries the long range, falling as
+ * about as (h / r)^3 beyond 4 cells, to 3.1e-5 at 12; the potential's
+ * 4.9e-4, falling likewise to 4.8e-6.  The bounds, min(6e-3, 0.15 (h / r)^3) and
+ * min(1e-3, 0.03 (h / r)^3), are 2.1 to 2.8 (force) and 2 to 3.6
+ * (potential) times those worst cases, for the fewer sources drawn here.
+ * TSC, measured the same way, exceeds them at every distance (2.5e-2 of
+ * the long-range force at 0.5 cells, 3.5e-4 at 12), and the CIC + 4-point
+ * difference that came before by 15 to 180 times. */
+static double force_bound(double r_cells) {
+  return fmin(6e-3, 0.15 / (r_cells * r_cells * r_cells));
 }
 
-static void test_point_mass(void) {
-  printf("point mass, 32^3 mesh, r_s = 1.25 cells:\n");
-  const int side = 32;
+static double potential_bound(double r_cells) {
+  return fmin(1e-3, 0.03 / (r_cells * r_cells * r_cells));
+}
+
+/* The mass's own potential (below): measured up to 5.8e-4 of 1 / (sqrt(pi)
+ * r_s) over the 32 sources at 32^3 and 64^3; twice that. */
+#define SELF_POTENTIAL_BOUND 1.2e-3
+
+/* The interaction of a unit mass (G = 1) with its own periodic images:
+ * the limit of the Ewald potential plus 1 / r at r -> 0, taken at 1e-4 L,
+ * where the next term, (2 pi / 3) r^2 / V, is 2e-8 / L. */
+static double image_potential(double box) {
+  const double r[3] = {1e-4 * box, 0.0, 0.0};
+  double acc[3], pot;
+  ewald_field(r, box, acc, &pot);
+  return pot + 1.0 / r[0];
+}
+
+/* The largest long-range acceleration of a unit mass (G = 1): the
+ * maximum over r of (1 - the short range's force factor) / r^2, found on
+ * a grid of r_s / 100 (it is ~0.11 / r_s^2, near r = 2.3 r_s). */
+static double max_long_range_acceleration(double r_s) {
+  double best = 0.0;
+  for (int i = 1; i <= 1000; i++) {
+    const double r = 0.01 * i * r_s;
+    double pot, force;
+    truncation_factors(r, r_s, &pot, &force);
+    best = fmax(best, (1.0 - force) / (r * r));
+  }
+  return best;
+}
+
+/* A unit mass at `sources` random places, each with massless probes at
+ * DISTANCES distances in DIRECTIONS random directions; per distance the
+ * worst mesh error (above) over all of them. */
+static void test_point_mass(int side, int sources) {
+  printf("point mass, %d^3 mesh, r_s = 1.25 cells, %d sources x %d "
+         "directions:\n", side, sources, DIRECTIONS);
   const double box = 1.0, h = box / side, r_s = A_SMOOTH * h;
   const size_t count = 1 + DIRECTIONS * DISTANCES;
   struct gpart *g = malloc(count * sizeof *g);
@@ -330,59 +391,81 @@ static void test_point_mass(void) {
     pm_mesh_free(mesh);
     return;
   }
-  const double centre[3] = {box * uniform(), box * uniform(), box * uniform()};
-  g[0] = make_gpart(centre, 1.0, 1);
-  size_t p = 1;
-  for (int d = 0; d < DIRECTIONS; d++) {
-    double u[3];
-    random_direction(u);
-    for (int i = 0; i < DISTANCES; i++) {
-      const double r = distance_cells[i] * h;
-      const double x[3] = {centre[0] + r * u[0], centre[1] + r * u[1],
-                           centre[2] + r * u[2]};
-      g[p++] = make_gpart(x, 0.0, 1); /* probes: massless */
-    }
-  }
-  if (compute(mesh, g, count) == 0) pm_mesh_interpolate(mesh, g, (int)count, NOW);
-
   double acc_err[DISTANCES] = {0}, pot_err[DISTANCES] = {0};
-  for (p = 1; p < count; p++) {
-    const int i = (int)((p - 1) % DISTANCES);
-    const double r = distance_cells[i] * h;
-    double d[3], exact[3], exact_pot, near[3], near_pot;
-    for (int a = 0; a < 3; a++) d[a] = g[p].x[a] - centre[a];
-    ewald_field(d, box, exact, &exact_pot);
-    short_range_field(d, box, r_s, near, &near_pot);
-    double diff2 = 0.0, norm2 = 0.0;
-    for (int a = 0; a < 3; a++) {
-      const double e = g[p].a_grav[a] + near[a] - exact[a];
-      diff2 += e * e;
-      norm2 += exact[a] * exact[a];
+  double self_force = 0.0, self_pot_err = 0.0;
+  const double images = image_potential(box);
+  for (int src = 0; src < sources; src++) {
+    const double centre[3] = {box * uniform(), box * uniform(),
+                              box * uniform()};
+    g[0] = make_gpart(centre, 1.0, 1);
+    size_t p = 1;
+    for (int d = 0; d < DIRECTIONS; d++) {
+      double u[3];
+      random_direction(u);
+      for (int i = 0; i < DISTANCES; i++) {
+        const double r = distance_cells[i] * h;
+        const double x[3] = {centre[0] + r * u[0], centre[1] + r * u[1],
+                             centre[2] + r * u[2]};
+        g[p++] = make_gpart(x, 0.0, 1); /* probes: massless */
+      }
     }
-    acc_err[i] = fmax(acc_err[i], sqrt(diff2 / norm2));
-    /* The potential against the long range's own, G m erf(r / 2 r_s) / r:
-     * the periodic potential crosses zero (it has zero mean). */
-    pot_err[i] = fmax(pot_err[i], fabs(g[p].potential + near_pot - exact_pot) *
-                                      r / erf(0.5 * r / r_s));
+    if (compute(mesh, g, count) != 0) break;
+    pm_mesh_interpolate(mesh, g, (int)count, NOW);
+    for (p = 1; p < count; p++) {
+      const int i = (int)((p - 1) % DISTANCES);
+      const double r = distance_cells[i] * h;
+      double d[3], exact[3], exact_pot, near[3], near_pot;
+      for (int a = 0; a < 3; a++) d[a] = g[p].x[a] - centre[a];
+      ewald_field(d, box, exact, &exact_pot);
+      short_range_field(d, box, r_s, near, &near_pot);
+      double diff2 = 0.0, norm2 = 0.0;
+      for (int a = 0; a < 3; a++) {
+        const double e = g[p].a_grav[a] + near[a] - exact[a];
+        diff2 += e * e;
+        norm2 += exact[a] * exact[a];
+      }
+      /* The force's error over the long range's share of it; the
+       * potential's over the long range's own, G m erf(r / 2 r_s) / r
+       * (the periodic potential crosses zero: it has zero mean). */
+      double pot_factor, force_factor;
+      truncation_factors(r, r_s, &pot_factor, &force_factor);
+      acc_err[i] = fmax(acc_err[i],
+                        sqrt(diff2 / norm2) / (1.0 - force_factor));
+      pot_err[i] = fmax(pot_err[i],
+                        fabs(g[p].potential + near_pot - exact_pot) * r /
+                            erf(0.5 * r / r_s));
+    }
+    /* The mass's own mesh force, and its potential: the mesh's, plus the
+     * self term, must be its interaction with its own images (the tree
+     * adds nothing for i = j; its images are > L away, where erfc(L / 2
+     * r_s) < 1e-30).  Relative to the mesh's self-potential
+     * 1 / (sqrt(pi) r_s), which the self term cancels. */
+    self_force = fmax(self_force, sqrt(g[0].a_grav[0] * g[0].a_grav[0] +
+                                       g[0].a_grav[1] * g[0].a_grav[1] +
+                                       g[0].a_grav[2] * g[0].a_grav[2]));
+    self_pot_err = fmax(self_pot_err, fabs(g[0].potential - images) *
+                                          sqrt(PI) * r_s);
   }
   for (int i = 0; i < DISTANCES; i++) {
-    double pot_factor, force_factor;
-    truncation_factors(distance_cells[i] * h, r_s, &pot_factor, &force_factor);
     char what[96];
-    snprintf(what, 96, "r = %5.2f cells: max |a - a_Ewald| / |a_Ewald|",
+    snprintf(what, 96, "r = %5.2f cells: max |a - a_Ewald| / |a_long|",
              distance_cells[i]);
-    expect_below(what, acc_err[i], (1.0 - force_factor) *
-                 mesh_error_bound(distance_cells[i], 0.15, 2.0));
+    expect_below(what, acc_err[i], force_bound(distance_cells[i]));
     snprintf(what, 96, "r = %5.2f cells: max |phi - phi_Ewald| / phi_long",
              distance_cells[i]);
-    expect_below(what, pot_err[i], mesh_error_bound(distance_cells[i], 0.05, 0.6));
+    expect_below(what, pot_err[i], potential_bound(distance_cells[i]));
   }
-  /* The mass's own mesh force: antisymmetric pair forces leave none but
-   * rounding; G m / h^2 is the scale of the mesh's forces. */
-  const double self = sqrt(g[0].a_grav[0] * g[0].a_grav[0] +
-                           g[0].a_grav[1] * g[0].a_grav[1] +
-                           g[0].a_grav[2] * g[0].a_grav[2]);
-  expect_below("self-force |a| h^2 / G m", self * h * h, 1e-9);
+  /* Antisymmetric pair forces leave no self-force in exact arithmetic;
+   * the field's float storage rounds each of the 64 values interpolated
+   * by at most 2^-24 of the largest mesh force, which is the long range's
+   * maximum up to the aliases' per mille: the bound, 1.01 of that. */
+  expect_below("self-force |a|, over 2^-24 max |a_long|", self_force /
+               (0x1p-24 * max_long_range_acceleration(r_s)), 1.01);
+  /* The mesh's own potential at the mass, -1 / (sqrt(pi) r_s) plus the
+   * images', errs like the potential at r -> 0 above.  Without the self
+   * term the error is 1.03 (measured). */
+  expect_below("own potential vs images', over 1 / (sqrt(pi) r_s)",
+               self_pot_err, SELF_POTENTIAL_BOUND);
   free(g);
   pm_mesh_free(mesh);
 }
@@ -411,17 +494,20 @@ static void test_uniform_lattice(void) {
       }
   if (compute(mesh, g, count) == 0) pm_mesh_interpolate(mesh, g, (int)count, NOW);
   const double total = m * count, r_s = A_SMOOTH * h;
-  const double constant = 4.0 * PI * G * r_s * r_s * total / (box * box * box);
+  /* The zero-mean constant, plus each particle's self term. */
+  const double constant = 4.0 * PI * G * r_s * r_s * total / (box * box * box) +
+                          self_term(G, m, r_s);
   double acc_max = 0.0, pot_err = 0.0;
   for (p = 0; p < count; p++) {
     for (int a = 0; a < 3; a++) acc_max = fmax(acc_max, fabs(g[p].a_grav[a]));
     pot_err = fmax(pot_err, fabs(g[p].potential - constant) / constant);
   }
-  /* The assigned density is uniform but for the rounding of the positions
-   * (~1e-15 relative), whose force is ~1e-15 G M / L^2; 1e-10 leaves room
-   * for the FFTs' rounding.  The potential is stored as a float: 1e-6. */
+  /* The assigned density is uniform (the B-spline's weights sum to 1 at
+   * every offset) but for the rounding of the positions (~1e-15
+   * relative), whose force is ~1e-15 G M / L^2; 1e-10 leaves room for the
+   * FFTs' rounding.  The potential is stored as a float: 1e-6. */
   expect_below("max |a| L^2 / G M", acc_max * box * box / (G * total), 1e-10);
-  expect_below("max |phi - 4 pi G r_s^2 M / V| / that", pot_err, 1e-6);
+  expect_below("max |phi - 4 pi G r_s^2 M / V - self| / that", pot_err, 1e-6);
   free(g);
   pm_mesh_free(mesh);
 }
@@ -586,14 +672,18 @@ static void test_bad_input(void) {
   expect_true(pm_mesh_compute(mesh, g, 2, &e) == -1 && strstr(e.msg, "777"),
               "non-finite position refused, naming the gpart");
   printf("  memory of a 16^3 mesh: %zu bytes\n", pm_mesh_memory_bytes(mesh));
-  expect_true(pm_mesh_memory_bytes(mesh) >= (16 * 16 * 18 + 16 * 16 * 9) * 8,
-              "memory counts the mesh and the Green's function");
+  /* Two padded double meshes (the FFT's and the modes times the Green's
+   * function) and the float field: 4 values per point. */
+  expect_true(pm_mesh_memory_bytes(mesh) >=
+                  2 * (16 * 16 * 18) * 8 + 16 * 16 * 16 * 4 * 4,
+              "memory counts the FFT meshes and the field");
   pm_mesh_free(mesh);
 }
 
 int main(void) {
   test_sinusoid();
-  test_point_mass();
+  test_point_mass(32, 4);
+  test_point_mass(64, 2);
   test_uniform_lattice();
   test_random();
   test_bad_input();

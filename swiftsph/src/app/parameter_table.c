@@ -115,7 +115,8 @@ static const struct param_spec table[] = {
      * the internal units unless PhysicalConstants:G sets it (the gravity
      * scenes use G = 1).  MAC, theta_cr and epsilon_fmm default to the
      * values docs/results/gravity.md measures; SWIFT's defaults for the
-     * mesh (a_smooth 1.25, r_cut_max 4.5, r_cut_min 0.1). */
+     * mesh's a_smooth (1.25) and r_cut_min (0.1), not for r_cut_max
+     * (below). */
     {"PhysicalConstants:G", PARAM_DOUBLE, "0", NON_NEGATIVE, NULL,
      "Newton's constant in internal units (0: from the unit system)"},
     {"Gravity:eta", PARAM_DOUBLE, "0.025", 1e-6, 10, NULL,
@@ -135,10 +136,18 @@ static const struct param_spec table[] = {
      "cells of the periodic box's PM mesh per side (even)"},
     {"Gravity:a_smooth", PARAM_DOUBLE, "1.25", 0.1, 10, NULL,
      "split scale r_s in mesh cells"},
-    {"Gravity:r_cut_max", PARAM_DOUBLE, "4.5", 0.5, 20, NULL,
+    /* 6, not SWIFT's 4.5: SWIFT's split is a sigmoid; the Gaussian one's
+     * force factor at 4.5 r_s is still 1.8% of Newton's (at 6 r_s 0.04%),
+     * and the clustered box's 99th-percentile force error with the exact
+     * cut is 3.6e-3 at 4.5 against 8.6e-4 at 6 (docs/swiftsph/gravity.md) */
+    {"Gravity:r_cut_max", PARAM_DOUBLE, "6", 0.5, 20, NULL,
      "tree forces stop beyond r_cut_max r_s"},
+    /* SWIFT skips the truncation below r_cut_min r_s, where its sigmoid
+     * split is 1; the Gaussian split's erfc(r / 2 r_s) is 0.94 already at
+     * 0.1 r_s, so swiftsph truncates at every distance. */
     {"Gravity:r_cut_min", PARAM_DOUBLE, "0.1", 0, 20, NULL,
-     "tree forces are not truncated below r_cut_min r_s"},
+     "read for SWIFT's parameter files; no effect (the truncation applies "
+     "at every distance)"},
 
     {"InitialConditions:file_name", PARAM_STRING, "", ANY, NULL,
      "SWIFT/Gadget HDF5 initial conditions (not with --scene)"},

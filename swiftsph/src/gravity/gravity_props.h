@@ -26,7 +26,7 @@ struct gravity_props {
   double a_smooth;          /* r_s = a_smooth * box / mesh_side_length */
   double r_s;               /* split scale, internal length units */
   double r_cut_max;         /* no tree force beyond r_cut_max * r_s */
-  double r_cut_min;         /* below r_cut_min * r_s the truncation is 1 */
+  double r_cut_min;         /* SWIFT's; no effect here (parameter_table.c) */
 };
 
 #endif

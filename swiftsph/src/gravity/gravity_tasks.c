@@ -25,6 +25,7 @@ struct walk {
   const struct gravity_props *gp;
   double shift[3];     /* added to the second cell's positions */
   double r_s;          /* > 0: truncated kernels (periodic box) */
+  double r_cut;        /* periodic: no pair force beyond r_cut_max r_s */
   integertime_t now;
 };
 
@@ -33,6 +34,7 @@ static void walk_init(struct walk *w, const struct gravity_props *gp,
   w->gp = gp;
   for (int k = 0; k < 3; k++) w->shift[k] = shift ? shift[k] : 0.0;
   w->r_s = gp->periodic ? gp->r_s : 0.0;
+  w->r_cut = gp->periodic ? gp->r_cut_max * gp->r_s : 0.0;
   w->now = now;
 }
 
@@ -107,6 +109,21 @@ static void reset_active_gparts(struct cell *c, integertime_t now) {
   }
 }
 
+/* The bounding box of a leaf's gparts (empty: lo > hi). */
+static void leaf_box(struct cell *c) {
+  struct gravity_tensors *t = c->grav.tensors;
+  for (int k = 0; k < 3; k++) {
+    t->box_lo[k] = HUGE_VAL;
+    t->box_hi[k] = -HUGE_VAL;
+  }
+  for (int i = 0; i < c->grav.count; i++)
+    for (int k = 0; k < 3; k++) {
+      const double x = c->grav.parts[i].x[k];
+      t->box_lo[k] = x < t->box_lo[k] ? x : t->box_lo[k];
+      t->box_hi[k] = x > t->box_hi[k] ? x : t->box_hi[k];
+    }
+}
+
 static void build_cell(struct cell *c, integertime_t now) {
   struct gravity_tensors *t = c->grav.tensors;
   double centre[3];
@@ -117,7 +134,12 @@ static void build_cell(struct cell *c, integertime_t now) {
   if (!c->split) {
     reset_active_gparts(c, now);
     gravity_p2m(&t->m, c->grav.parts, c->grav.count, centre);
+    leaf_box(c);
     return;
+  }
+  for (int k = 0; k < 3; k++) {
+    t->box_lo[k] = HUGE_VAL;
+    t->box_hi[k] = -HUGE_VAL;
   }
   const struct gravity_multipole *children[8];
   int n = 0;
@@ -129,6 +151,10 @@ static void build_cell(struct cell *c, integertime_t now) {
     children[n++] = &pt->m;
     t->nr_active += pt->nr_active;
     t->a_prev_min = pt->a_prev_min < t->a_prev_min ? pt->a_prev_min : t->a_prev_min;
+    for (int d = 0; d < 3; d++) {
+      t->box_lo[d] = pt->box_lo[d] < t->box_lo[d] ? pt->box_lo[d] : t->box_lo[d];
+      t->box_hi[d] = pt->box_hi[d] > t->box_hi[d] ? pt->box_hi[d] : t->box_hi[d];
+    }
   }
   gravity_m2m(&t->m, children, n, centre);
   /* The children's bound is loose; the exact r_max opens fewer cells. */
@@ -153,13 +179,29 @@ static double separation(const struct gravity_tensors *ti,
 }
 
 /* Periodic box: every particle pair of the two cells is beyond the
- * tree's reach r_cut_max r_s (the mesh alone covers them). */
+ * tree's reach r_cut_max r_s (the mesh alone covers them).  Two lower
+ * bounds of the pairs' distances: the gap between the particles' bounding
+ * boxes (cj's shifted), and that between the spheres of radius r_max
+ * about the coms; the boxes' is the tighter one for the leaves of a
+ * uniform background, which are wider than the cut-off: with the spheres
+ * alone, leaves two apart (a leaf's width between them) were walked down
+ * to P2P. */
 static int beyond_cut(const struct gravity_props *gp,
                       const struct gravity_tensors *ti,
-                      const struct gravity_tensors *tj, double r2) {
+                      const struct gravity_tensors *tj, const double shift[3],
+                      double r2) {
   if (!gp->periodic) return 0;
+  const double r_cut = gp->r_cut_max * gp->r_s;
   const double gap = sqrt(r2) - ti->m.r_max - tj->m.r_max;
-  return gap > gp->r_cut_max * gp->r_s;
+  if (gap > r_cut) return 1;
+  double box2 = 0.0;
+  for (int k = 0; k < 3; k++) {
+    const double lo = tj->box_lo[k] + shift[k], hi = tj->box_hi[k] + shift[k];
+    const double d = ti->box_lo[k] > hi ? ti->box_lo[k] - hi
+                                        : (lo > ti->box_hi[k] ? lo - ti->box_hi[k] : 0.0);
+    box2 += d * d;
+  }
+  return box2 > r_cut * r_cut;
 }
 
 static void walk_pair(const struct walk *w, struct cell *ci, struct cell *cj);
@@ -184,7 +226,7 @@ static void walk_pair(const struct walk *w, struct cell *ci, struct cell *cj) {
   if (!ti->nr_active && !tj->nr_active) return;
   double R[3];
   const double r2 = separation(ti, tj, w->shift, R);
-  if (beyond_cut(w->gp, ti, tj, r2)) return;
+  if (beyond_cut(w->gp, ti, tj, w->shift, r2)) return;
   if (gravity_mac_accept(w->gp, ti, tj, r2)) {
     gravity_m2l_mutual(ti->nr_active ? &ti->l : NULL, &ti->m,
                        tj->nr_active ? &tj->l : NULL, &tj->m, R, w->r_s);
@@ -194,14 +236,15 @@ static void walk_pair(const struct walk *w, struct cell *ci, struct cell *cj) {
     walk_open(w, ci, cj);
     return;
   }
-  gravity_p2p_pair(w->gp->G, w->r_s, ci->grav.parts, ci->grav.count,
+  gravity_p2p_pair(w->gp->G, w->r_s, w->r_cut, ci->grav.parts, ci->grav.count,
                    cj->grav.parts, cj->grav.count, w->shift, w->now);
 }
 
 static void walk_self(const struct walk *w, struct cell *c) {
   if (!c->grav.count || !c->grav.tensors->nr_active) return;
   if (!c->split) {
-    gravity_p2p_self(w->gp->G, w->r_s, c->grav.parts, c->grav.count, w->now);
+    gravity_p2p_self(w->gp->G, w->r_s, w->r_cut, c->grav.parts, c->grav.count,
+                     w->now);
     return;
   }
   for (int k = 0; k < 8; k++) {
@@ -251,7 +294,7 @@ enum gravity_top_kind gravity_top_pair_kind(const struct gravity_props *gp,
   const struct gravity_tensors *ti = ci->grav.tensors, *tj = cj->grav.tensors;
   double R[3];
   const double r2 = separation(ti, tj, shift, R);
-  if (beyond_cut(gp, ti, tj, r2)) return GRAVITY_TOP_NONE;
+  if (beyond_cut(gp, ti, tj, shift, r2)) return GRAVITY_TOP_NONE;
   return gravity_mac_accept(gp, ti, tj, r2) ? GRAVITY_TOP_LONG_RANGE
                                             : GRAVITY_TOP_PAIR;
 }

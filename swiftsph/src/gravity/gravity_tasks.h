@@ -39,9 +39,9 @@ void gravity_tensors_free(struct space *s);
 /* Once T's gparts are drifted to now: for each active gpart sets
  * a_grav_prev = |a_grav| (the last step's total, tree + mesh) and zeroes
  * a_grav and potential; builds the multipoles of T's subtree (P2M at the
- * leaves, M2M above, r_max exact); records each cell's active count and
- * smallest a_grav_prev; clears the local fields.  Writes only T's
- * subtree. */
+ * leaves, M2M above, r_max exact); records each cell's active count,
+ * smallest a_grav_prev and its gparts' bounding box; clears the local
+ * fields.  Writes only T's subtree. */
 void gravity_multipoles_build(const struct gravity_props *gp, struct cell *T,
                               integertime_t now);
 
@@ -53,7 +53,8 @@ enum gravity_top_kind {
 
 /* How distinct top cells ci and cj interact this step (symmetric in ci,
  * cj): NONE when either has no gparts or, with gp->periodic, their
- * particles are all farther apart than r_cut_max r_s; LONG_RANGE when
+ * particles are all farther apart than r_cut_max r_s (the same test as the
+ * walks'); LONG_RANGE when
  * their top multipoles pass gravity_mac_accept; else PAIR.  Sets shift to
  * what is added to cj's positions to bring its nearest periodic image next
  * to ci (zero unless s->periodic).  Reads only what multipoles_build wrote,
@@ -74,8 +75,11 @@ void gravity_self(const struct gravity_props *gp, struct cell *c,
  * shift): a pair of cells that passes gravity_mac_accept gets one M2L into
  * the local fields (mutual when both are active), otherwise the larger cell
  * (by r_max) is opened, down to P2P between leaves.  Only active gparts
- * and cells receive; with gp->periodic the kernels are truncated and
- * sub-pairs beyond r_cut_max r_s skipped.  Writes only the two subtrees. */
+ * and cells receive; with gp->periodic the kernels are truncated, P2P
+ * pairs farther apart than r_cut_max r_s get nothing, and sub-pairs whose
+ * particles are all that far apart (by the bounding boxes of their
+ * particles and by their r_max spheres) are skipped.  Writes only the two
+ * subtrees. */
 void gravity_pair(const struct gravity_props *gp, struct cell *ci,
                   struct cell *cj, const double shift[3], integertime_t now);
 

@@ -77,6 +77,11 @@ struct gravity_tensors {
    * 0 when one has no previous acceleration). */
   float a_prev_min;
   int nr_active; /* its active gparts this step */
+  /* The bounding box of its gparts when the multipole was built: the
+   * periodic walk's closest-approach test against the cut-off (tighter
+   * than com and r_max for the flat, box-shaped leaves of a uniform
+   * background). */
+  double box_lo[3], box_hi[3];
 };
 
 /* P2M: the multipole of gparts[0..count) (mass, com, moments, r_max, H_max,
@@ -141,15 +146,17 @@ void gravity_m2p(const struct gravity_multipole *m, const double R[3],
 /* P2P within gparts[0..n): every pair once, both sides updated (momentum
  * is conserved to rounding); active gparts receive G times the acceleration
  * and potential, softened by softening.h with the larger support of the
- * pair, times the truncation factors when r_s > 0.  No self-potential.
- * Needs epsilon > 0 where two particles coincide. */
-void gravity_p2p_self(double G, double r_s, struct gpart *g, int n,
-                      integertime_t now);
+ * pair, times the truncation factors when r_s > 0.  With r_s > 0 and
+ * r_cut > 0, pairs farther apart than r_cut get nothing (the tree's reach,
+ * r_cut_max r_s).  No self-potential.  Needs epsilon > 0 where two
+ * particles coincide. */
+void gravity_p2p_self(double G, double r_s, double r_cut, struct gpart *g,
+                      int n, integertime_t now);
 
 /* P2P between gi[0..ni) and gj[0..nj) (gj shifted by `shift`): mutual when
  * both hold active gparts, else only the active side is computed. */
-void gravity_p2p_pair(double G, double r_s, struct gpart *gi, int ni,
-                      struct gpart *gj, int nj, const double shift[3],
+void gravity_p2p_pair(double G, double r_s, double r_cut, struct gpart *gi,
+                      int ni, struct gpart *gj, int nj, const double shift[3],
                       integertime_t now);
 
 /* The multipole acceptance criterion for cells A, B whose coms are at

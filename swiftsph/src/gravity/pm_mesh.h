@@ -7,9 +7,9 @@
  * smooth enough for a mesh of a few cells per r_s (r_s = a_smooth * box /
  * side, a_smooth = 1.25 by default).  Once per step the engine calls
  * pm_mesh_compute, which turns every gpart's mass into the long-range
- * potential on the mesh; then the force tasks call pm_mesh_interpolate on
- * slices of the gparts, which adds the long-range acceleration and
- * potential to the active ones.  The method and its accuracy:
+ * potential and acceleration on the mesh; then the force tasks call
+ * pm_mesh_interpolate on slices of the gparts, which adds them to the
+ * active ones.  The method and its accuracy:
  * docs/swiftsph/gravity_mesh.md.
  *
  * Positions are taken modulo the box, the cells starting at 0: a periodic
@@ -31,9 +31,10 @@
 struct pm_mesh;
 
 /* The smallest and largest mesh side pm_mesh_create accepts.  Below 8 the
- * 6 points the interpolation reads per axis (2 below a particle's cell to 3
- * above) would wrap onto each other, and the mesh would hold under 4 modes
- * per axis; 4096 is the parameter table's limit (0.75 TiB of mesh). */
+ * 4 points per axis that a particle's mass and fields touch (1 below its
+ * cell to 2 above) would cover half the mesh, and the mesh would hold
+ * under 4 modes per axis; 4096 is the parameter table's limit (2 TiB of
+ * mesh). */
 #define PM_MESH_MIN_SIDE 8
 #define PM_MESH_MAX_SIDE 4096
 
@@ -48,18 +49,22 @@ struct pm_mesh;
 int pm_mesh_create(struct pm_mesh **mesh, int side, const double box[3],
                    double r_s, double G, int threads, struct sph_error *e);
 
-/* Computes the long-range potential of the count gparts g on the mesh:
- * cloud-in-cell mass assignment, FFT, Green's function with the CIC
- * deconvolution, inverse FFT.  Every gpart's mass counts, active or not.
+/* Computes the long-range potential and acceleration of the count gparts
+ * g on the mesh: PCS (cubic B-spline) mass assignment, FFT, Green's
+ * function with the PCS deconvolution, inverse FFTs of the potential and
+ * of the three components of -i k phi(k).  Every gpart's mass counts,
+ * active or not.
  * Returns 0, or -1 with e naming the first gpart whose position is not
  * finite (the mesh then holds nothing usable). */
 int pm_mesh_compute(struct pm_mesh *mesh, const struct gpart *g, size_t count,
                     struct sph_error *e);
 
 /* Adds the long-range acceleration and potential of the last
- * pm_mesh_compute to a_grav and potential of each gpart of g[0..count)
- * that is active at `now` (gpart_is_active); others are untouched.  Reads
- * the mesh only: threads may call it at once on disjoint slices. */
+ * pm_mesh_compute, PCS-interpolated, to a_grav and potential of each gpart
+ * of g[0..count) that is active at `now` (gpart_is_active); others are
+ * untouched.  The potential leaves out the gpart's long-range potential of
+ * itself and keeps that of its periodic images.  Reads the mesh only:
+ * threads may call it at once on disjoint slices. */
 void pm_mesh_interpolate(const struct pm_mesh *mesh, struct gpart *g,
                          int count, integertime_t now);
 
