@@ -86,8 +86,34 @@ report() {
     --command "$command" --machine "$machine" "$@"
 }
 report --md "$out/gravity.md" --png-dir "$out"
+
+# The scaling model: each scene's step graph at the default settings (all
+# particles active), with its tasks' measured costs, replayed on 1 ... 1024
+# simulated cores by the scheduler suite's simulator, which names what bounds
+# the speed-up (work, critical path or conflicts between tasks).
+simulate="$ROOT/build/benchmarks/scheduler/simulate"
+scaling="$out/gravity-scaling.md"
+{
+  printf '\n## Scaling model\n\nEach scene'"'"'s step 2 graph at the default settings, all particles\n'
+  printf 'active, replayed on simulated cores by `build/benchmarks/scheduler/simulate`\n'
+  printf '(the scheduler suite'"'"'s model, benchmarks/README.md):\n'
+} > "$scaling"
+for scene in plummer clustered-box; do
+  dir="$out/gravity-runs/scaling-$scene"
+  rm -rf "$dir" && mkdir -p "$dir"
+  dt_max=1e-4; [[ $scene == plummer ]] || dt_max=1e-5
+  resolution=40; [[ $scene == plummer ]] || resolution=32
+  (cd "$dir" && "$swiftsph" --scene "$scene" -P "Scene:resolution:$resolution" \
+     -P "TimeIntegration:dt_max:$dt_max" -t 2 -n 3 -y 2 > run.log 2>&1) ||
+    die "the scaling-model run of $scene failed (see $dir/run.log)"
+  "$simulate" --case "gravity_$scene" "$dir/task_graph-step2.txt" > "$dir/simulate.csv" 2> "$dir/simulate.txt" ||
+    die "simulating $scene failed"
+  { printf '\n### %s\n\n```text\n' "$scene"; grep '^#' "$dir/simulate.txt" | sed 's/^# \{0,1\}//'; printf '```\n'; } >> "$scaling"
+done
+cat "$scaling" >> "$out/gravity.md"
 if [[ $report -eq 1 ]]; then
   report --md "$ROOT/docs/results/gravity.md" --png-dir "$ROOT/docs/results/gravity" >/dev/null
+  cat "$scaling" >> "$ROOT/docs/results/gravity.md"
   cp "$out/gravity.csv" "$ROOT/docs/results/gravity.csv"
   printf 'run-gravity: wrote docs/results/gravity.md, docs/results/gravity.csv and docs/results/gravity/\n' >&2
 fi

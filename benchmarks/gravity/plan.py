@@ -54,8 +54,8 @@ SCENES = {
     },
 }
 
-THETA = [0.3, 0.4, 0.5, 0.6, 0.7, 0.8]
-EPSILON = [1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 3e-5]
+THETA = [0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
+EPSILON = [1e-2, 3e-3, 1e-3, 3e-4, 1e-4]
 ADAPTIVE_THETA = 0.5
 QUICK = [("geometric", 0.5, 1e-3), ("adaptive", ADAPTIVE_THETA, 1e-3)]
 

@@ -14,8 +14,9 @@ Each case runs the program in a fresh directory:
    mesh) feels no force: every particle's Accelerations (tree + mesh) in
    the first snapshot is zero to the accuracy of the method.
 3. The force checks (--gravity-force-checks, exact forces by direct and
-   Ewald summation) of the first step of each gravity scene at a low
-   resolution, against bounds from their measured errors.
+   Ewald summation) of the first two steps (the geometric and the
+   adaptive criterion) of each gravity scene at a low resolution, against
+   bounds from their measured errors.
 4. 1 and 2 threads give the same gravitational accelerations to rounding
    (the clustered box: tree and mesh, first snapshot).
 
@@ -61,19 +62,24 @@ ORBIT_ENERGY_BOUND = 2e-4
 # expansion error of the tree's 1e-3 level, 1e-3).
 LATTICE_BOUND = 1e-4
 
-# Force checks at low resolution (first step: the geometric MAC at the
-# default theta 0.7): (scene, extra -P values, every, bounds on the median
-# and the 99th percentile of |a - a_exact| / |a_exact|).  Measured
-# (median, 99th): plummer 1.0e-4, 5.0e-3; evrard 2.0e-4, 1.5e-3;
-# cold-collapse 3.5e-4, 3.6e-3; clustered-box 4.4e-5, 3.4e-4 (a 64^3 mesh
-# for 16^3 particles: the tree's share is small).  The bounds are about
-# twice those, so that a real loss of accuracy (a factor of several, as
-# from a wrong expansion term or a missing interaction) fails.
+# Force checks at low resolution, on the first two steps with every
+# particle active (a short TimeIntegration:dt_max): step 0 uses the
+# geometric criterion at the default theta_cr 0.5, step 1 the default
+# adaptive one at epsilon_fmm 1e-3.  (scene, extra -P values, bounds on
+# the median and the 99th percentile of |a - a_exact| / |a_exact| at step 0,
+# then at step 1).  Measured (median, 99th): plummer 5.3e-6, 7.8e-4 and
+# 8.7e-5, 3.4e-3; evrard 2.1e-5, 1.6e-4 and 1.5e-4, 8.7e-4; cold-collapse
+# 4.3e-5, 4.7e-4 and 1.7e-4, 1.1e-3; clustered-box 4.4e-5, 1.6e-4 and
+# 4.4e-5, 1.5e-4 (a 64^3 mesh for 16^3 particles: the tree's share is
+# small).  The bounds are about twice those, so that a real loss of
+# accuracy (a factor of several, as from a wrong expansion term or a
+# missing interaction) fails.
 SCENE_CHECKS = [
-    ("plummer", ["Scene:resolution:16"], 2, 2e-4, 1e-2),
-    ("evrard", ["Scene:resolution:16"], 2, 4e-4, 3e-3),
-    ("cold-collapse", ["Scene:resolution:16"], 2, 7e-4, 8e-3),
-    ("clustered-box", ["Scene:resolution:16", "Scene:clumps:4"], 2, 1e-4, 7e-4),
+    ("plummer", ["Scene:resolution:16"], (1.1e-5, 1.6e-3), (1.8e-4, 7e-3)),
+    ("evrard", ["Scene:resolution:16"], (4.2e-5, 3.2e-4), (3e-4, 1.8e-3)),
+    ("cold-collapse", ["Scene:resolution:16"], (9e-5, 1e-3), (3.4e-4, 2.2e-3)),
+    ("clustered-box", ["Scene:resolution:16", "Scene:clumps:4"], (9e-5, 3.3e-4),
+     (9e-5, 3.1e-4)),
 ]
 
 
@@ -230,26 +236,29 @@ def threads(program, directory):
 SUMMARY = re.compile(r"median ([0-9.e+-]+), 90% ([0-9.e+-]+), 99% ([0-9.e+-]+);")
 
 
-def scene_checks(program, directory, scene, overrides, every, median_bound,
-                 p99_bound):
-    args = ["--scene", scene, "-t", "2", "-n", "1",
-            "--gravity-force-checks", str(every)]
+def scene_checks(program, directory, scene, overrides, bounds0, bounds1):
+    args = ["--scene", scene, "-t", "2", "-n", "2", "--gravity-force-checks", "2",
+            "-P", "TimeIntegration:dt_max:1e-6"]
     for o in overrides:
         args += ["-P", o]
     out = run(program, args, directory)
-    line = next((l for l in out.splitlines() if "force checks step 0" in l), "")
-    found = SUMMARY.search(line)
-    if not found:
-        return ["no force-check summary in the output"], out.strip()[-200:]
-    median, p99 = float(found.group(1)), float(found.group(3))
-    problems = []
-    if not median <= median_bound:
-        problems.append("median %.3g > %g" % (median, median_bound))
-    if not p99 <= p99_bound:
-        problems.append("99th percentile %.3g > %g" % (p99, p99_bound))
-    if not os.path.exists(os.path.join(directory, "gravity_checks_step0000.txt")):
-        problems.append("no gravity_checks_step0000.txt")
-    return problems, "median %.3g, 99%% %.3g" % (median, p99)
+    problems, detail = [], []
+    for step, (median_bound, p99_bound) in enumerate((bounds0, bounds1)):
+        line = next((l for l in out.splitlines()
+                     if "force checks step %d:" % step in l), "")
+        found = SUMMARY.search(line)
+        if not found:
+            problems.append("no force-check summary of step %d" % step)
+            continue
+        median, p99 = float(found.group(1)), float(found.group(3))
+        if not median <= median_bound:
+            problems.append("step %d: median %.3g > %g" % (step, median, median_bound))
+        if not p99 <= p99_bound:
+            problems.append("step %d: 99th percentile %.3g > %g" % (step, p99, p99_bound))
+        if not os.path.exists(os.path.join(directory, "gravity_checks_step%04d.txt" % step)):
+            problems.append("no gravity_checks_step%04d.txt" % step)
+        detail.append("step %d median %.3g, 99%% %.3g" % (step, median, p99))
+    return problems, "; ".join(detail)
 
 
 def report(name, problems, detail):
@@ -271,10 +280,10 @@ def main():
     program = os.path.abspath(sys.argv[1])
     ok = report("two-body orbit", *in_fresh_directory(two_body, program))
     ok &= report("periodic lattice", *in_fresh_directory(lattice, program))
-    for scene, overrides, every, median, p99 in SCENE_CHECKS:
+    for scene, overrides, bounds0, bounds1 in SCENE_CHECKS:
         ok &= report("force checks " + scene,
                      *in_fresh_directory(scene_checks, program, scene,
-                                         overrides, every, median, p99))
+                                         overrides, bounds0, bounds1))
     ok &= report("1 and 2 threads", *in_fresh_directory(threads, program))
     sys.exit(0 if ok else 1)
 

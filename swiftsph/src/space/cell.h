@@ -16,8 +16,8 @@
  * - gravity: the gpart slice, the multipole and local field tensors
  *   (gravity/multipole.h); its recursion goes down to the leaves.
  * Top-level cells own the per-cell tasks of a step (the integrator's drift,
- * kicks and time step, hydro's sort, ghost and limiter, gravity's multipole,
- * down and long-range tasks), which act on the whole subtree. */
+ * kicks and time step, hydro's sort, ghost and limiter, gravity's
+ * long-range, mesh and down tasks), which act on the whole subtree. */
 #ifndef SWIFTSPH_CELL_H
 #define SWIFTSPH_CELL_H
 
@@ -61,7 +61,7 @@ struct cell_gravity {
   struct gravity_tensors *tensors; /* NULL without gravity */
   qsched_res_t res;
   /* top cells: gravity's per-cell tasks (-1 when the step has none) */
-  qsched_task_t t_multipole, t_long_range, t_mesh, t_down;
+  qsched_task_t t_long_range, t_mesh, t_down;
 };
 
 struct cell {
