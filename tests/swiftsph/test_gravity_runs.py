@@ -19,6 +19,9 @@ Each case runs the program in a fresh directory:
    bounds from their measured errors.
 4. 1 and 2 threads give the same gravitational accelerations to rounding
    (the clustered box: tree and mesh, first snapshot).
+5. A snapshot between two steps holds the accelerations of its own
+   positions: a Plummer sphere's at t = 0.13, against a direct softened
+   sum over the snapshot's particles computed here.
 
 Prints one line per case; exits 1 if any failed, 77 (skipped) without
 numpy and h5py.
@@ -233,6 +236,48 @@ def threads(program, directory):
     return problems, "|a_2 - a_1| / |a_1| <= %.3g" % worst
 
 
+# Snapshot accelerations: at t = 0.13 no time bin ends, so without a force
+# evaluation at the snapshot's positions every particle would show the
+# acceleration of its last step (measured: median 2.2e-2, 99th percentile
+# 0.98 against the direct sum).  Measured with it: median 1.4e-5, 99th
+# 1.5e-3 (the tree's error at the defaults); bounds 1e-4 and 1e-2.
+SNAPSHOT_MEDIAN_BOUND = 1e-4
+SNAPSHOT_P99_BOUND = 1e-2
+
+
+def softened_direct(x, m, H):
+    """Accelerations by direct summation with softening.h's kernel, G = 1."""
+    d = x[:, None, :] - x[None, :, :]
+    r2 = (d ** 2).sum(-1)
+    np.fill_diagonal(r2, 1.0)
+    r = np.sqrt(r2)
+    u = r / H
+    f = np.where(u < 1, (14 - 84 * u**2 + 140 * u**3 - 90 * u**4 + 21 * u**5) / H**3,
+                 1 / r**3)
+    np.fill_diagonal(f, 0.0)
+    return -(m[None, :, None] * f[:, :, None] * d).sum(1)
+
+
+def snapshot_forces(program, directory):
+    run(program, ["--scene", "plummer", "-t", "2", "-P", "Scene:resolution:12",
+                  "-P", "TimeIntegration:time_end:0.3", "-P", "Snapshots:delta_time:0.13",
+                  "-P", "Snapshots:accelerations:1"], directory)
+    with h5py.File(os.path.join(directory, "plummer_0001.hdf5"), "r") as f:
+        x = f["PartType1/Coordinates"][:]
+        m = f["PartType1/Masses"][:].astype(np.float64)
+        a = f["PartType1/Accelerations"][:]
+        H = 3.0 * float(f["PartType1/Softenings"][0])
+    exact = softened_direct(x, m, H)
+    err = np.linalg.norm(a - exact, axis=1) / np.linalg.norm(exact, axis=1)
+    median, p99 = np.median(err), np.percentile(err, 99)
+    problems = []
+    if not median <= SNAPSHOT_MEDIAN_BOUND:
+        problems.append("median %.3g > %g" % (median, SNAPSHOT_MEDIAN_BOUND))
+    if not p99 <= SNAPSHOT_P99_BOUND:
+        problems.append("99th percentile %.3g > %g" % (p99, SNAPSHOT_P99_BOUND))
+    return problems, "median %.3g, 99%% %.3g" % (median, p99)
+
+
 SUMMARY = re.compile(r"median ([0-9.e+-]+), 90% ([0-9.e+-]+), 99% ([0-9.e+-]+);")
 
 
@@ -285,6 +330,7 @@ def main():
                      *in_fresh_directory(scene_checks, program, scene,
                                          overrides, bounds0, bounds1))
     ok &= report("1 and 2 threads", *in_fresh_directory(threads, program))
+    ok &= report("snapshot accelerations", *in_fresh_directory(snapshot_forces, program))
     sys.exit(0 if ok else 1)
 
 

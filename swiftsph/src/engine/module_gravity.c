@@ -30,6 +30,7 @@
  *   for hydro's loops. */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "engine/engine.h"
 #include "engine/physics_module.h"
@@ -249,4 +250,62 @@ void gravity_task_mesh(struct engine *e, const struct task_args *a) {
 
 void gravity_task_down(struct engine *e, const struct task_args *a) {
   gravity_down(&e->grav, a->ci, e->ti_current);
+}
+
+/* ---- forces at a snapshot's positions ---- */
+
+/* Every gpart's acceleration and potential at tick ti (the particles are
+ * drifted there), by one serial force evaluation in which all are active:
+ * the tree's calls in the order the tasks run them, then the mesh. */
+static int forces_at(struct engine *e, integertime_t ti, struct sph_error *err) {
+  struct space *s = &e->space;
+  const struct gravity_props *gp = &e->grav;
+  for (size_t i = 0; i < s->nr_gparts; i++) s->gparts[i].ti_end = ti;
+  for (int t = 0; t < s->nr_top; t++) {
+    cell_update_ti_end_min(&s->top[t]);
+    gravity_multipoles_build(gp, &s->top[t], ti);
+  }
+  if (e->mesh && pm_mesh_compute(e->mesh, s->gparts, s->nr_gparts, err)) return -1;
+  for (int i = 0; i < s->nr_top; i++) {
+    struct cell *ci = &s->top[i];
+    if (!ci->grav.count) continue;
+    gravity_self(gp, ci, ti);
+    for (int j = i + 1; j < s->nr_top; j++) {
+      double shift[3];
+      if (gravity_top_pair_kind(gp, s, ci, &s->top[j], shift) == GRAVITY_TOP_PAIR)
+        gravity_pair(gp, ci, &s->top[j], shift, ti);
+    }
+  }
+  for (int t = 0; t < s->nr_top; t++) {
+    struct cell *T = &s->top[t];
+    if (!T->grav.count) continue;
+    gravity_long_range(gp, s, T, ti);
+    if (e->mesh) pm_mesh_interpolate(e->mesh, T->grav.parts, T->grav.count, ti);
+    gravity_down(gp, T, ti);
+  }
+  return 0;
+}
+
+int gravity_snapshot_begin(struct engine *e, integertime_t ti, struct gpart **saved,
+                           struct sph_error *err) {
+  const struct space *s = &e->space;
+  *saved = NULL;
+  int fresh = 1; /* every gpart's last force step was at ti */
+  for (size_t i = 0; i < s->nr_gparts && fresh; i++)
+    fresh = s->gparts[i].ti_begin == ti;
+  if (fresh) return 0;
+  *saved = malloc(s->nr_gparts * sizeof **saved);
+  if (!*saved)
+    return sph_fail(err, "out of memory for the snapshot's gravity at t=%g",
+                    timeline_time(&e->tl, ti));
+  memcpy(*saved, s->gparts, s->nr_gparts * sizeof **saved);
+  return forces_at(e, ti, err);
+}
+
+void gravity_snapshot_end(struct engine *e, struct gpart *saved) {
+  struct space *s = &e->space;
+  if (!saved) return;
+  memcpy(s->gparts, saved, s->nr_gparts * sizeof *saved);
+  free(saved);
+  for (int t = 0; t < s->nr_top; t++) cell_update_ti_end_min(&s->top[t]);
 }

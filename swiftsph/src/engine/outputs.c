@@ -7,6 +7,7 @@
  * of the step it falls into, as SWIFT writes it). */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include "engine/outputs.h"
+#include "engine/physics_module.h"
 #include "engine/task_types.h"
 
 #include <errno.h>
@@ -207,7 +208,12 @@ int outputs_after_step(struct engine *e, integertime_t next, double wall_ms,
       e->next_statistics++;
     }
     if (tsnap == t) {
-      if (e->write_snapshot(e, e->next_snapshot, t, err)) return -1;
+      struct gpart *saved = NULL;
+      int rc = e->with_gravity &&
+               gravity_snapshot_begin(e, timeline_tick_of(&e->tl, t), &saved, err);
+      if (!rc) rc = e->write_snapshot(e, e->next_snapshot, t, err);
+      if (e->with_gravity) gravity_snapshot_end(e, saved);
+      if (rc) return -1;
       e->last_snapshot_time = t;
       e->next_snapshot++;
     }

@@ -92,6 +92,16 @@ void gravity_task_long_range(struct engine *e, const struct task_args *a);
 void gravity_task_mesh(struct engine *e, const struct task_args *a);
 void gravity_task_down(struct engine *e, const struct task_args *a);
 
+/* A snapshot at tick ti (every particle drifted there) holds the
+ * gravitational accelerations and potentials of those positions: unless
+ * every gpart's last force step was at ti, gravity_snapshot_begin keeps a
+ * copy of the gparts in *saved and evaluates the forces of all of them
+ * (serially: snapshots are rare); gravity_snapshot_end puts the copy back,
+ * so the run goes on exactly as without the snapshot. */
+int gravity_snapshot_begin(struct engine *e, integertime_t ti, struct gpart **saved,
+                           struct sph_error *err);
+void gravity_snapshot_end(struct engine *e, struct gpart *saved);
+
 /* Helpers of the step graph that every module uses (step_graph.c). */
 qsched_task_t graph_add_task(struct engine *e, int type, struct cell *ci,
                              struct cell *cj, int sid, const double *shift);
