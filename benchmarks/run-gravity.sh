@@ -113,7 +113,7 @@ done
 cat "$scaling" >> "$out/gravity.md"
 if [[ $report -eq 1 ]]; then
   report --md "$ROOT/docs/results/gravity.md" --png-dir "$ROOT/docs/results/gravity" >/dev/null
-  cat "$scaling" >> "$ROOT/docs/results/gravity.md"
+  cat "$scaling" "$ROOT/docs/results/gravity-scene-runs.md" >> "$ROOT/docs/results/gravity.md"
   cp "$out/gravity.csv" "$ROOT/docs/results/gravity.csv"
   printf 'run-gravity: wrote docs/results/gravity.md, docs/results/gravity.csv and docs/results/gravity/\n' >&2
 fi
