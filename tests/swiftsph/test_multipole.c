@@ -189,9 +189,18 @@ static void test_m2m(void) {
       err = fmax(err, fabs(parent.M[i] - whole.M[i]) /
                           (whole.M[0] * pow(whole.r_max, n)));
   for (int k = 0; k < 3; k++) err = fmax(err, fabs(parent.com[k] - whole.com[k]));
-  err = fmax(err, fabs(parent.power[P] - whole.power[P]) / whole.power[P]);
   /* rounding of sums of 200 terms in double */
   check("M2M = P2M of the union (scaled moments)", err, 1e-12);
+  /* The powers through M2M are the binomial bound of the shifted absolute
+   * moments: never below the union's exact ones (rounding allowed), never
+   * above the crude mass r_max^n. */
+  double below = 0.0, above = 0.0;
+  for (int n = 0; n <= P; n++) {
+    below = fmax(below, (whole.power[n] - parent.power[n]) / whole.power[n]);
+    above = fmax(above, parent.power[n] / (parent.M[0] * pow(parent.r_max, n)) - 1.0);
+  }
+  check("M2M powers >= the union's exact powers", below, 1e-12);
+  check("M2M powers <= mass r_max^n", above, 1e-12);
   check("M2M r_max bound - exact r_max >= 0", whole.r_max - parent.r_max, 0.0);
   check("M2M H_max", fabs(parent.H_max - 0.06), 1e-8);
 }

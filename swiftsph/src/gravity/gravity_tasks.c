@@ -157,9 +157,9 @@ static void build_cell(struct cell *c, integertime_t now) {
     }
   }
   gravity_m2m(&t->m, children, n, centre);
-  /* The children's bound is loose; the exact r_max opens fewer cells. */
-  if (t->m.M[0] > 0.0)
-    t->m.r_max = gravity_r_max(t->m.com, c->grav.parts, c->grav.count);
+  /* The children's bounds are loose; the exact r_max and powers open fewer
+   * cells (one pass over the cell's particles, as for r_max alone). */
+  if (t->m.M[0] > 0.0) gravity_absolute_powers(&t->m, c->grav.parts, c->grav.count);
 }
 
 void gravity_multipoles_build(const struct gravity_props *gp, struct cell *T,

@@ -92,29 +92,35 @@ static void zero_multipole(struct gravity_multipole *m, const double centre[3]) 
 
 static const double factorial[P + 2] = {1, 1, 2, 6, 24, 120};
 
-/* power_n^2 = |sum_i m_i y_i^{(x) n}|^2 = sum_{|k|=n} (n!/k!) (k! M_k)^2. */
-void gravity_multipole_power(struct gravity_multipole *m) {
-  int i = 0;
-  for (int n = 0; n <= P; n++) {
-    double sum = 0.0;
-    for (int s = 0; s <= n; s++)
-      for (int c = 0; c <= s; c++, i++)
-        sum += factorial[n - s] * factorial[s - c] * factorial[c] * m->M[i] *
-               m->M[i];
-    m->power[n] = sqrt(factorial[n] * sum);
+void gravity_absolute_powers(struct gravity_multipole *m,
+                             const struct gpart *gparts, int count) {
+  double r2_max = 0.0;
+  for (int n = 0; n <= P; n++) m->power[n] = 0.0;
+  for (int i = 0; i < count; i++) {
+    const double dx = gparts[i].x[0] - m->com[0], dy = gparts[i].x[1] - m->com[1],
+                 dz = gparts[i].x[2] - m->com[2];
+    const double r2 = dx * dx + dy * dy + dz * dz, r = sqrt(r2);
+    r2_max = r2 > r2_max ? r2 : r2_max;
+    double r_n = gparts[i].mass;
+    for (int n = 0; n <= P; n++, r_n *= r) m->power[n] += r_n;
   }
+  m->r_max = sqrt(r2_max);
 }
 
-double gravity_r_max(const double centre[3], const struct gpart *gparts,
-                     int count) {
-  double r2_max = 0.0;
-  for (int i = 0; i < count; i++) {
-    const double dx = gparts[i].x[0] - centre[0], dy = gparts[i].x[1] - centre[1],
-                 dz = gparts[i].x[2] - centre[2];
-    const double r2 = dx * dx + dy * dy + dz * dz;
-    r2_max = r2 > r2_max ? r2 : r2_max;
+/* The children's absolute moments about the parent's centre, bounded by
+ * |y + d| <= |y| + |d|: sum m |y + d|^n <= sum_j binom(n, j) |d|^(n-j)
+ * P_child^(j). */
+static void bound_powers(struct gravity_multipole *m,
+                         const struct gravity_multipole *child, double d) {
+  for (int n = 0; n <= P; n++) {
+    double binom = 1.0, d_pow = 1.0, sum = 0.0;
+    for (int j = n; j >= 0; j--) { /* binom(n, j) |d|^(n-j) P^(j) */
+      sum += binom * d_pow * child->power[j];
+      binom = binom * j / (n - j + 1);
+      d_pow *= d;
+    }
+    m->power[n] += sum;
   }
-  return sqrt(r2_max);
 }
 
 void gravity_p2m(struct gravity_multipole *m, const struct gpart *gparts,
@@ -135,8 +141,7 @@ void gravity_p2m(struct gravity_multipole *m, const struct gpart *gparts,
     scaled_monomials(y, P, w);
     for (int j = 0; j < GRAVITY_NR_MOMENTS; j++) m->M[j] += gparts[i].mass * w[j];
   }
-  m->r_max = gravity_r_max(m->com, gparts, count);
-  gravity_multipole_power(m);
+  gravity_absolute_powers(m, gparts, count);
 }
 
 /* M_n += sum_{k <= n} child_k w_{n-k}: the child's moments about a centre
@@ -177,10 +182,10 @@ void gravity_m2m(struct gravity_multipole *m,
     for (int k = 0; k < 3; k++) d[k] = ch->com[k] - m->com[k];
     scaled_monomials(d, P, w);
     convolve_moments(m->M, ch->M, w);
-    const double reach = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) + ch->r_max;
-    m->r_max = reach > m->r_max ? reach : m->r_max;
+    const double shift = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    bound_powers(m, ch, shift);
+    m->r_max = shift + ch->r_max > m->r_max ? shift + ch->r_max : m->r_max;
   }
-  gravity_multipole_power(m);
 }
 
 void gravity_radial_derivatives(double r, double r_s,

@@ -57,9 +57,12 @@ struct gravity_multipole {
   double com[3];                /* centre of mass (cell centre if massless) */
   double r_max;                 /* largest |x_i - com| of its particles */
   double H_max;                 /* largest softening support 3 eps */
-  /* power[n] = |sum_i m_i (x_i - com)^{(x) n}|, the Frobenius norm of the
-   * order-n moment tensor (Dehnen 2014): the adaptive criterion's size of
-   * the order-n term; power[n] <= mass * r_max^n. */
+  /* power[n] = sum_i m_i |x_i - com|^n, the absolute moments (Dehnen
+   * 2014's multipole power): the adaptive criterion's size of the order-n
+   * term.  Not the moment tensors' norms, which cancel (the dipole about
+   * com is zero, odd orders nearly vanish in a symmetric cell) and let the
+   * criterion accept interactions with 20 times the error it estimates;
+   * power[n] <= mass * r_max^n. */
   double power[GRAVITY_ORDER + 1];
 };
 
@@ -90,19 +93,17 @@ void gravity_p2m(struct gravity_multipole *m, const struct gpart *gparts,
                  int count, const double centre[3]);
 
 /* M2M: m becomes the multipole of the union of the massive children
- * (moments shifted to their joint com).  r_max is the bound
- * max(|com_c - com| + r_max_c); gravity_r_max can tighten it.  With no mass
- * m is zero about `centre`. */
+ * (moments shifted to their joint com).  r_max and power are bounds
+ * (max(|com_c - com| + r_max_c), and the binomial bound of the shifted
+ * absolute moments); gravity_absolute_powers makes them exact from the
+ * particles.  With no mass m is zero about `centre`. */
 void gravity_m2m(struct gravity_multipole *m,
                  const struct gravity_multipole *const children[],
                  int nr_children, const double centre[3]);
 
-/* The largest distance of gparts[0..count) from centre. */
-double gravity_r_max(const double centre[3], const struct gpart *gparts,
-                     int count);
-
-/* Recomputes m->power from m->M. */
-void gravity_multipole_power(struct gravity_multipole *m);
+/* Sets m->r_max and m->power exactly from gparts[0..count), about m->com. */
+void gravity_absolute_powers(struct gravity_multipole *m,
+                             const struct gpart *gparts, int count);
 
 /* The radial derivatives g_m = (r^-1 d/dr)^m K(r), m = 0 .. p + 1, of
  * K = 1/r (r_s <= 0) or K = erfc(r / 2 r_s) / r (r_s > 0). */
