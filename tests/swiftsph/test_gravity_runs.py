@@ -68,19 +68,19 @@ LATTICE_BOUND = 1e-4
 # Force checks at low resolution, on the first two steps with every
 # particle active (a short TimeIntegration:dt_max): step 0 uses the
 # geometric criterion at the default theta_cr 0.5, step 1 the default
-# adaptive one at epsilon_fmm 1e-3.  (scene, extra -P values, bounds on
+# adaptive one at epsilon_fmm 3e-3.  (scene, extra -P values, bounds on
 # the median and the 99th percentile of |a - a_exact| / |a_exact| at step 0,
 # then at step 1).  Measured (median, 99th): plummer 5.3e-6, 7.8e-4 and
-# 8.7e-5, 3.4e-3; evrard 2.1e-5, 1.6e-4 and 1.5e-4, 8.7e-4; cold-collapse
-# 4.3e-5, 4.7e-4 and 1.7e-4, 1.1e-3; clustered-box 4.4e-5, 1.6e-4 and
+# 6.2e-5, 3.8e-3; evrard 2.1e-5, 1.6e-4 and 7.9e-5, 4.4e-4; cold-collapse
+# 4.3e-5, 4.7e-4 and 1.0e-4, 7.3e-4; clustered-box 4.4e-5, 1.6e-4 and
 # 4.4e-5, 1.5e-4 (a 64^3 mesh for 16^3 particles: the tree's share is
 # small).  The bounds are about twice those, so that a real loss of
-# accuracy (a factor of several, as from a wrong expansion term or a
-# missing interaction) fails.
+# accuracy (a factor of several, as from a wrong expansion term, a missing
+# interaction or an opening criterion that underestimates) fails.
 SCENE_CHECKS = [
-    ("plummer", ["Scene:resolution:16"], (1.1e-5, 1.6e-3), (1.8e-4, 7e-3)),
-    ("evrard", ["Scene:resolution:16"], (4.2e-5, 3.2e-4), (3e-4, 1.8e-3)),
-    ("cold-collapse", ["Scene:resolution:16"], (9e-5, 1e-3), (3.4e-4, 2.2e-3)),
+    ("plummer", ["Scene:resolution:16"], (1.1e-5, 1.6e-3), (1.3e-4, 8e-3)),
+    ("evrard", ["Scene:resolution:16"], (4.2e-5, 3.2e-4), (1.6e-4, 9e-4)),
+    ("cold-collapse", ["Scene:resolution:16"], (9e-5, 1e-3), (2.1e-4, 1.5e-3)),
     ("clustered-box", ["Scene:resolution:16", "Scene:clumps:4"], (9e-5, 3.3e-4),
      (9e-5, 3.1e-4)),
 ]
@@ -239,10 +239,10 @@ def threads(program, directory):
 # Snapshot accelerations: at t = 0.13 no time bin ends, so without a force
 # evaluation at the snapshot's positions every particle would show the
 # acceleration of its last step (measured: median 2.2e-2, 99th percentile
-# 0.98 against the direct sum).  Measured with it: median 1.4e-5, 99th
-# 1.5e-3 (the tree's error at the defaults); bounds 1e-4 and 1e-2.
-SNAPSHOT_MEDIAN_BOUND = 1e-4
-SNAPSHOT_P99_BOUND = 1e-2
+# 0.98 against the direct sum).  Measured with it: median 1.2e-5, 99th
+# 1.8e-3 (the tree's error at the defaults); bounds 2.5e-5 and 4e-3.
+SNAPSHOT_MEDIAN_BOUND = 2.5e-5
+SNAPSHOT_P99_BOUND = 4e-3
 
 
 def softened_direct(x, m, H):

@@ -335,8 +335,10 @@ static void test_plummer(void) {
   /* the last loop left a_grav: a_grav_prev of the adaptive criterion */
   gp = open_props(GRAVITY_MAC_ADAPTIVE, 0.7, 1e-3);
   force_loop(&gp, &t.s, 0);
+  /* measured with the absolute multipole powers: median 8.6e-6, 99th
+   * 2.6e-4 (with the moment tensors' norms, which cancel: 5.6e-5, 1.7e-3) */
   report("Plummer 8192 adaptive eps_fmm=1e-3", measure(g, N, sample, N, 1.0, 0.0, 0.0, 0.0),
-         3e-4, 2e-3);
+         3e-5, 6e-4);
   check("Plummer adaptive: |sum m a| / sum m|a|", momentum_residual(g, N), 1e-6);
   free(sample);
   tree_free(&t);

@@ -122,17 +122,17 @@ static const struct param_spec table[] = {
     {"Gravity:eta", PARAM_DOUBLE, "0.025", 1e-6, 10, NULL,
      "time step dt = sqrt(2 eta epsilon / |a|)"},
     /* The sweep's front at 1% (docs/results/gravity.md, Plummer 64,000
-     * all active, 2 threads): adaptive at 1e-3 takes 211 ms per step for a
-     * 99th-percentile error of 7.3e-3 (median 2.9e-4), geometric 0.7
-     * 256 ms for 6.9e-3, 0.8 180 ms but 1.04e-2; the clustered box gets
-     * 3.8e-4 (median 5.3e-5) with it.  theta_cr 0.5 is the first step's
+     * all active, 2 threads): adaptive at 3e-3 takes 240 ms per step for a
+     * 99th-percentile error of 7.4e-3 (median 2.0e-4), geometric 0.7
+     * 262 ms for 6.9e-3, 0.8 179 ms but 1.04e-2; the clustered box gets
+     * 3.1e-4 (median 5.4e-5) with it.  theta_cr 0.5 is the first step's
      * (geometric) criterion: 3.1e-3 there. */
     {"Gravity:MAC", PARAM_STRING, "adaptive", ANY, "adaptive|geometric",
      "multipole acceptance: adaptive (Dehnen 2014) or geometric (theta_cr); "
      "the first step is always geometric"},
     {"Gravity:theta_cr", PARAM_DOUBLE, "0.5", 1e-3, 0.999, NULL,
      "opening angle of the geometric criterion"},
-    {"Gravity:epsilon_fmm", PARAM_DOUBLE, "0.001", 1e-12, 1, NULL,
+    {"Gravity:epsilon_fmm", PARAM_DOUBLE, "0.003", 1e-12, 1, NULL,
      "relative force accuracy of the adaptive criterion"},
     {"Gravity:max_physical_DM_softening", PARAM_DOUBLE, "0", NON_NEGATIVE,
      NULL, "Plummer-equivalent softening of dark matter [internal units]"},

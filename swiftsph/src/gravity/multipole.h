@@ -173,11 +173,12 @@ void gravity_p2p_pair(double G, double r_s, double r_cut, struct gpart *gi,
  *   estimated M2L acceleration error
  *     E_X = 8 max(rho_A, rho_B) / (rho_A + rho_B) / r^(p+2)
  *           sum_k binom(p, k) (P_X^(k) / M_X) P_Y^(p-k),
- *   P^(k) = power[k].  The sink's own powers (k > 0) matter: with the
- *   source's alone (k = 0) a big sink cell next to a compact source is
- *   accepted and the 99th-percentile error of a Plummer sphere at
- *   epsilon_fmm = 1e-3 is 1.5e-2 instead of 1.7e-3.  Sides without active
- *   gparts have a_prev_min = FLT_MAX and always pass. */
+   *   P^(k) = power[k], the absolute moments.  The sink's own powers
+ *   (k > 0) matter: with the source's alone (k = 0) a big sink cell next
+ *   to a compact source is accepted (the test Plummer sphere's 99th
+ *   percentile at epsilon_fmm = 1e-3: 1.5e-2 instead of 1.7e-3 with the
+ *   tensor norms; 2.6e-4 with the absolute moments).  Sides without
+ *   active gparts have a_prev_min = FLT_MAX and always pass. */
 int gravity_mac_accept(const struct gravity_props *gp,
                        const struct gravity_tensors *A,
                        const struct gravity_tensors *B, double r2);
