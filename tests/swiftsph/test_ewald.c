@@ -27,6 +27,7 @@
 #include <time.h>
 
 #include "gravity/ewald.h"
+#include "check_support.h"
 
 #define PI 3.14159265358979323846
 
@@ -40,19 +41,10 @@
 #define XI_SC (-2.837297479480620)
 #define MADELUNG_BCC 1.791858511364
 
-static int failures;
-
-static void expect_below(const char *what, double got, double bound) {
-  if (!(got <= bound)) {
-    printf("FAIL %s: %.3e, bound %.3e\n", what, got, bound);
-    failures++;
-  }
-}
-
 static void expect_close(const char *what, double got, double want, double tol) {
   if (!(fabs(got - want) <= tol)) {
     printf("FAIL %s: %.12g, expected %.12g within %.3g\n", what, got, want, tol);
-    failures++;
+    check_failures++;
   }
 }
 
@@ -98,10 +90,6 @@ static void reference_correction(const double x[3], double alpha, double *c_phi,
   for (int d = 0; d < 3; d++) c_a[d] += x[d] / (r * r * r);
 }
 
-static double uniform(double lo, double hi) {
-  return lo + (hi - lo) * ((double)rand() + 0.5) / ((double)RAND_MAX + 1.0);
-}
-
 static double vector_difference(const double a[3], const double b[3]) {
   return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
               (a[2] - b[2]) * (a[2] - b[2]));
@@ -111,7 +99,7 @@ static double vector_difference(const double a[3], const double b[3]) {
 static void check_reference_converged(void) {
   double worst_phi = 0.0, worst_a = 0.0;
   for (int s = 0; s < 30; s++) {
-    const double x[3] = {uniform(-0.5, 0.5), uniform(-0.5, 0.5), uniform(-0.5, 0.5)};
+    const double x[3] = {check_uniform(-0.5, 0.5), check_uniform(-0.5, 0.5), check_uniform(-0.5, 0.5)};
     double p2, a2[3], p3, a3[3];
     reference_correction(x, 2.0, &p2, a2);
     reference_correction(x, 3.0, &p3, a3);
@@ -121,8 +109,8 @@ static void check_reference_converged(void) {
   printf("reference alpha 2 vs 3: |d c_phi| %.2e, |d c_a| %.2e\n", worst_phi, worst_a);
   /* c_phi is O(3) and c_a O(4); 1e-12 is a few hundred roundings of the
    * ~2000-term sums. */
-  expect_below("reference c_phi, alpha 2 vs 3", worst_phi, 1e-12);
-  expect_below("reference c_a, alpha 2 vs 3", worst_a, 1e-12);
+  check_below("reference c_phi, alpha 2 vs 3", worst_phi, 1e-12);
+  check_below("reference c_a, alpha 2 vs 3", worst_a, 1e-12);
 }
 
 /* The nodes of the table are the reference's values (no interpolation
@@ -140,8 +128,8 @@ static void check_nodes(const struct ewald_table *t, int intervals) {
     worst_a = fmax(worst_a, vector_difference(a, at));
   }
   printf("table nodes vs reference: |d c_phi| %.2e, |d c_a| %.2e\n", worst_phi, worst_a);
-  expect_below("table nodes c_phi", worst_phi, 1e-12);
-  expect_below("table nodes c_a", worst_a, 1e-12);
+  check_below("table nodes c_phi", worst_phi, 1e-12);
+  check_below("table nodes c_a", worst_a, 1e-12);
 }
 
 /* c_phi(0) is the simple cubic lattice sum; near the origin
@@ -153,7 +141,7 @@ static void check_origin(const struct ewald_table *t) {
   ewald_correction(t, zero, 1.0, a, &p);
   /* a node: the sum's rounding, and the constant's 16 digits */
   expect_close("c_phi(0), table", p, XI_SC, 1e-13);
-  expect_below("|c_a(0)|, table", fabs(a[0]) + fabs(a[1]) + fabs(a[2]), 1e-15);
+  check_below("|c_a(0)|, table", fabs(a[0]) + fabs(a[1]) + fabs(a[2]), 1e-15);
   const double x[3] = {1e-3, -0.5e-3, 0.75e-3};
   const double r2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
   reference_correction(x, 2.0, &p, a);
@@ -172,8 +160,8 @@ static void measure_interpolation(const struct ewald_table *t, double L,
                                   double *worst_phi, double *worst_a) {
   *worst_phi = *worst_a = 0.0;
   for (int s = 0; s < 3000; s++) {
-    const double dx[3] = {uniform(-0.5, 0.5) * L, uniform(-0.5, 0.5) * L,
-                          uniform(-0.5, 0.5) * L};
+    const double dx[3] = {check_uniform(-0.5, 0.5) * L, check_uniform(-0.5, 0.5) * L,
+                          check_uniform(-0.5, 0.5) * L};
     const double x[3] = {dx[0] / L, dx[1] / L, dx[2] / L};
     double p, a[3], pt, at[3];
     reference_correction(x, 2.0, &p, a);
@@ -199,8 +187,8 @@ static void check_interpolation(const struct ewald_table *t) {
     measure_interpolation(t, boxes[b], &worst_phi, &worst_a);
     printf("interpolation, L = %g: max |d c_phi| L %.2e, max |d c_a| L^2 %.2e\n",
            boxes[b], worst_phi, worst_a);
-    expect_below("interpolated c_phi", worst_phi, 7e-6);
-    expect_below("interpolated c_a", worst_a, 8e-5);
+    check_below("interpolated c_phi", worst_phi, 7e-6);
+    check_below("interpolated c_a", worst_a, 8e-5);
   }
 }
 
@@ -209,7 +197,7 @@ static void check_interpolation(const struct ewald_table *t) {
 static void check_symmetry(const struct ewald_table *t) {
   double worst_reflect = 0.0, worst_permute = 0.0;
   for (int s = 0; s < 1000; s++) {
-    const double x[3] = {uniform(-1.5, 1.5), uniform(-1.5, 1.5), uniform(-1.5, 1.5)};
+    const double x[3] = {check_uniform(-1.5, 1.5), check_uniform(-1.5, 1.5), check_uniform(-1.5, 1.5)};
     double a[3], p;
     ewald_correction(t, x, 3.0, a, &p);
     for (int m = 1; m < 8; m++) {
@@ -226,9 +214,9 @@ static void check_symmetry(const struct ewald_table *t) {
     worst_permute = fmax(worst_permute, fabs(q - p));
     for (int d = 0; d < 3; d++) worst_permute = fmax(worst_permute, fabs(b[d] - a[(d + 1) % 3]));
   }
-  expect_below("reflection symmetry (exact)", worst_reflect, 0.0);
+  check_below("reflection symmetry (exact)", worst_reflect, 0.0);
   /* values O(1): a few roundings */
-  expect_below("axis permutation symmetry", worst_permute, 1e-14);
+  check_below("axis permutation symmetry", worst_permute, 1e-14);
 }
 
 /* Adds the exact periodic force and potential (G = 1) at
@@ -275,8 +263,8 @@ static void check_lattice(const struct ewald_table *t, int n, double L,
   }
   printf("lattice %d^3, L = %g: max |a| %.2e, max |phi - Madelung| %.2e (G M / L^2, G M / L)\n",
          n, L, worst_a * L * L, worst_phi * L);
-  expect_below("lattice net force", worst_a * L * L, tolerance_a);
-  expect_below("lattice potential", worst_phi * L, tolerance_phi);
+  check_below("lattice net force", worst_a * L * L, tolerance_a);
+  check_below("lattice potential", worst_phi * L, tolerance_phi);
 }
 
 /* Two unit masses: half a box apart along x (each sits on a mirror plane
@@ -289,12 +277,12 @@ static void check_two_particles(const struct ewald_table *t) {
   double a[3] = {0.0, 0.0, 0.0}, phi = 0.0, self_a[3], self_phi;
   periodic_pair(t, axis, origin, 1.0, L, a, &phi);
   /* table nodes: rounding of O(1) values */
-  expect_below("two particles along x: force", fabs(a[0]) + fabs(a[1]) + fabs(a[2]), 1e-13);
+  check_below("two particles along x: force", fabs(a[0]) + fabs(a[1]) + fabs(a[2]), 1e-13);
   a[0] = a[1] = a[2] = phi = 0.0;
   periodic_pair(t, diagonal, origin, 1.0, L, a, &phi);
   ewald_correction(t, zero, L, self_a, &self_phi);
   phi -= self_phi;
-  expect_below("two particles on the diagonal: force", fabs(a[0]) + fabs(a[1]) + fabs(a[2]),
+  check_below("two particles on the diagonal: force", fabs(a[0]) + fabs(a[1]) + fabs(a[2]),
                1e-13);
   const double r_ws = cbrt(3.0 / (4.0 * PI * 2.0)) * L;
   /* a node, and the constant's 13 digits */
@@ -328,9 +316,9 @@ int main(void) {
   struct ewald_table *bad;
   if (ewald_table_create(1, 1, &bad, &e) == 0 || bad != NULL) {
     printf("FAIL ewald_table_create accepted 1 interval\n");
-    failures++;
+    check_failures++;
   }
   ewald_table_free(t);
-  if (failures) printf("%d failures\n", failures);
-  return failures ? 1 : 0;
+  if (check_failures) printf("%d check_failures\n", check_failures);
+  return check_status();
 }

@@ -24,29 +24,10 @@
 #include <unistd.h>
 
 #include "gravity/force_checks.h"
+#include "check_support.h"
 
 #define COUNT 2000
 #define G_TEST 0.75
-
-static int failures;
-
-static void expect_true(int ok, const char *what) {
-  if (!ok) {
-    printf("FAIL %s\n", what);
-    failures++;
-  }
-}
-
-static void expect_below(const char *what, double got, double bound) {
-  if (!(got <= bound)) {
-    printf("FAIL %s: %.3e, bound %.3e\n", what, got, bound);
-    failures++;
-  }
-}
-
-static double uniform(double lo, double hi) {
-  return lo + (hi - lo) * ((double)rand() + 0.5) / ((double)RAND_MAX + 1.0);
-}
 
 /* Random positions in [0, 1)^3, masses in [0.5, 1.5] / COUNT, softenings
  * in [0.01, 0.03] (supports up to 0.09, beyond the mean spacing 0.08), and
@@ -54,9 +35,9 @@ static double uniform(double lo, double hi) {
 static void make_gparts(struct gpart *g) {
   memset(g, 0, COUNT * sizeof *g);
   for (int i = 0; i < COUNT; i++) {
-    for (int d = 0; d < 3; d++) g[i].x[d] = uniform(0.0, 1.0);
-    g[i].mass = (float)(uniform(0.5, 1.5) / COUNT);
-    g[i].epsilon = (float)uniform(0.01, 0.03);
+    for (int d = 0; d < 3; d++) g[i].x[d] = check_uniform(0.0, 1.0);
+    g[i].mass = (float)(check_uniform(0.5, 1.5) / COUNT);
+    g[i].epsilon = (float)check_uniform(0.01, 0.03);
     g[i].id = i + 1;
     g[i].part = -1;
     g[i].type = GPART_DARK_MATTER;
@@ -136,9 +117,9 @@ static void check_open_exact(const struct gpart *g, const struct gravity_props *
   double (*a1)[3] = malloc(COUNT * sizeof *a1), (*a3)[3] = malloc(COUNT * sizeof *a3);
   double *phi1 = malloc(COUNT * sizeof *phi1), *phi3 = malloc(COUNT * sizeof *phi3);
   struct sph_error e;
-  expect_true(force_checks_exact(g, COUNT, gp, box, NULL, which, COUNT, 1, a1, phi1, &e) == 0,
+  check_true(force_checks_exact(g, COUNT, gp, box, NULL, which, COUNT, 1, a1, phi1, &e) == 0,
               "open exact, 1 thread");
-  expect_true(force_checks_exact(g, COUNT, gp, box, NULL, which, COUNT, 3, a3, phi3, &e) == 0,
+  check_true(force_checks_exact(g, COUNT, gp, box, NULL, which, COUNT, 3, a3, phi3, &e) == 0,
               "open exact, 3 threads");
   double worst_a = 0.0, worst_phi = 0.0;
   int same = 1;
@@ -155,9 +136,9 @@ static void check_open_exact(const struct gpart *g, const struct gravity_props *
          worst_a, worst_phi);
   /* Both sum ~2000 doubles (the potentials all negative, no cancellation);
    * the quadratures are exact; so rounding, ~2000 * 1e-16. */
-  expect_below("open exact acceleration vs independent loop", worst_a, 1e-12);
-  expect_below("open exact potential vs independent loop", worst_phi, 1e-12);
-  expect_true(same, "open exact: 1 and 3 threads give the same bits");
+  check_below("open exact acceleration vs independent loop", worst_a, 1e-12);
+  check_below("open exact potential vs independent loop", worst_phi, 1e-12);
+  check_true(same, "open exact: 1 and 3 threads give the same bits");
   free(which);
   free(a1);
   free(a3);
@@ -174,9 +155,9 @@ static void check_periodic_exact(const struct gpart *g, const struct gravity_pro
   double (*a1)[3] = malloc(COUNT * sizeof *a1), (*a2)[3] = malloc(COUNT * sizeof *a2);
   double *phi1 = malloc(COUNT * sizeof *phi1), *phi2 = malloc(COUNT * sizeof *phi2);
   struct sph_error e;
-  expect_true(force_checks_exact(g, n, gp, box, ewald, which, n, 1, a1, phi1, &e) == 0,
+  check_true(force_checks_exact(g, n, gp, box, ewald, which, n, 1, a1, phi1, &e) == 0,
               "periodic exact, 1 thread");
-  expect_true(force_checks_exact(g, n, gp, box, ewald, which, n, 2, a2, phi2, &e) == 0,
+  check_true(force_checks_exact(g, n, gp, box, ewald, which, n, 2, a2, phi2, &e) == 0,
               "periodic exact, 2 threads");
   double momentum[3] = {0.0, 0.0, 0.0}, scale = 0.0;
   int same = 1;
@@ -189,8 +170,8 @@ static void check_periodic_exact(const struct gpart *g, const struct gravity_pro
                         momentum[2] * momentum[2]);
   printf("periodic exact: |sum m a| / sum m |a| %.2e\n", p / scale);
   /* pairs cancel up to the rounding of the separations and sums */
-  expect_below("periodic exact: sum m a = 0", p / scale, 1e-12);
-  expect_true(same, "periodic exact: 1 and 2 threads give the same bits");
+  check_below("periodic exact: sum m a = 0", p / scale, 1e-12);
+  check_true(same, "periodic exact: 1 and 2 threads give the same bits");
   free(which);
   free(a1);
   free(a2);
@@ -236,15 +217,15 @@ static double *set_code_values(struct gpart *g, const size_t *which, size_t n,
 static void check_percentiles(const struct force_check_summary *s, const double *sorted,
                               size_t n, int periodic) {
   const double tolerance = 1e-7;
-  expect_true(s->checked == n, "summary: number checked");
-  expect_below("summary a median", fabs(s->a_median - expected_percentile(sorted, n, 50)), tolerance);
-  expect_below("summary a 90%", fabs(s->a_p90 - expected_percentile(sorted, n, 90)), tolerance);
-  expect_below("summary a 99%", fabs(s->a_p99 - expected_percentile(sorted, n, 99)), tolerance);
-  expect_true(s->potential_relative == !periodic, "summary: potential's normalisation");
+  check_true(s->checked == n, "summary: number checked");
+  check_below("summary a median", fabs(s->a_median - expected_percentile(sorted, n, 50)), tolerance);
+  check_below("summary a 90%", fabs(s->a_p90 - expected_percentile(sorted, n, 90)), tolerance);
+  check_below("summary a 99%", fabs(s->a_p99 - expected_percentile(sorted, n, 99)), tolerance);
+  check_true(s->potential_relative == !periodic, "summary: potential's normalisation");
   if (periodic) return;
-  expect_below("summary phi median", fabs(s->phi_median - 2 * expected_percentile(sorted, n, 50)),
+  check_below("summary phi median", fabs(s->phi_median - 2 * expected_percentile(sorted, n, 50)),
                2 * tolerance);
-  expect_below("summary phi 99%", fabs(s->phi_p99 - 2 * expected_percentile(sorted, n, 99)),
+  check_below("summary phi 99%", fabs(s->phi_p99 - 2 * expected_percentile(sorted, n, 99)),
                2 * tolerance);
 }
 
@@ -281,9 +262,9 @@ static struct row *read_check_file(const char *path, size_t *n, const char *summ
   fclose(f);
   char want_last[1024];
   snprintf(want_last, sizeof want_last, "# summary: %s\n", summary);
-  expect_true(columns_line, "file: the columns line of the header");
-  expect_true(rows_ok, "file: every row has 13 numbers");
-  expect_true(strcmp(last, want_last) == 0, "file: the summary line comes last");
+  check_true(columns_line, "file: the columns line of the header");
+  check_true(rows_ok, "file: every row has 13 numbers");
+  check_true(strcmp(last, want_last) == 0, "file: the summary line comes last");
   return rows;
 }
 
@@ -293,7 +274,7 @@ static void check_rows(const struct row *rows, size_t n, const struct gpart *g, 
                        const size_t *which, double (*a_exact)[3], const double *phi_exact) {
   size_t expected = 0;
   for (int i = 0; i < COUNT; i++) expected += g[i].id % every == 0;
-  expect_true(n == expected, "file: one row per multiple of every");
+  check_true(n == expected, "file: one row per multiple of every");
   char *seen = calloc(COUNT + 1, 1);
   int ok = 1;
   for (size_t q = 0; q < n && q < expected; q++) {
@@ -310,7 +291,7 @@ static void check_rows(const struct row *rows, size_t n, const struct gpart *g, 
     ok &= fabs(rows[q].phi_exact - phi_exact[q]) <= 1e-10 * fabs(phi_exact[q]);
     ok &= (float)rows[q].phi_code == gi->potential;
   }
-  expect_true(ok, "file: rows are the selected gparts' exact and code values");
+  check_true(ok, "file: rows are the selected gparts' exact and code values");
   free(seen);
 }
 
@@ -321,15 +302,15 @@ static void check_run(struct gpart *g, const struct gravity_props *gp,
   const double box[3] = {1.0, 1.0, 1.0};
   struct sph_error e;
   size_t *which, n;
-  expect_true(force_checks_select(g, COUNT, every, &which, &n, &e) == 0, "select");
+  check_true(force_checks_select(g, COUNT, every, &which, &n, &e) == 0, "select");
   double (*a_exact)[3] = malloc(n * sizeof *a_exact), *phi_exact = malloc(n * sizeof *phi_exact);
-  expect_true(force_checks_exact(g, COUNT, gp, box, ewald, which, n, 2, a_exact, phi_exact,
+  check_true(force_checks_exact(g, COUNT, gp, box, ewald, which, n, 2, a_exact, phi_exact,
                                  &e) == 0, "exact for the selection");
   double *sorted = set_code_values(g, which, n, a_exact, phi_exact);
   struct force_check_summary s;
   if (force_checks_run(g, COUNT, gp, box, ewald, every, 2, path, 12, 0.25, &s, &e) != 0) {
     printf("FAIL force_checks_run: %s\n", e.msg);
-    failures++;
+    check_failures++;
   } else {
     char line[512];
     force_checks_format(&s, line, sizeof line);
@@ -337,12 +318,12 @@ static void check_run(struct gpart *g, const struct gravity_props *gp,
     check_percentiles(&s, sorted, n, gp->periodic);
     size_t rows_read;
     struct row *rows = read_check_file(path, &rows_read, line);
-    expect_true(rows != NULL, "file written");
+    check_true(rows != NULL, "file written");
     if (rows) check_rows(rows, rows_read, g, every, which, a_exact, phi_exact);
     free(rows);
     char tmp[256];
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    expect_true(access(tmp, F_OK) != 0, "no temporary file left");
+    check_true(access(tmp, F_OK) != 0, "no temporary file left");
   }
   free(which);
   free(a_exact);
@@ -356,14 +337,14 @@ static void check_none_selected(const struct gpart *g, const struct gravity_prop
   struct sph_error e;
   struct force_check_summary s;
   const char *path = "gravity_checks_none.txt";
-  expect_true(force_checks_run(g, COUNT, gp, box, NULL, COUNT + 1, 1, path, 3, 0.0, &s, &e) == 0 &&
+  check_true(force_checks_run(g, COUNT, gp, box, NULL, COUNT + 1, 1, path, 3, 0.0, &s, &e) == 0 &&
                   s.checked == 0 && s.a_median == 0.0,
               "none selected: run succeeds with 0 checked");
   char line[512];
   size_t n;
   struct row *rows = read_check_file(path, &n, force_checks_format(&s, line, sizeof line));
-  expect_true(rows != NULL && n == 0, "none selected: header-only file");
-  expect_true(strstr(line, "gravity force checks step 3: 0 particles") == line,
+  check_true(rows != NULL && n == 0, "none selected: header-only file");
+  check_true(strstr(line, "gravity force checks step 3: 0 particles") == line,
               "summary line's beginning");
   free(rows);
 }
@@ -374,19 +355,19 @@ static void check_bad_input(const struct gpart *g, const struct gravity_props *o
   struct sph_error e;
   struct force_check_summary s;
   e.msg[0] = 0;
-  expect_true(force_checks_run(g, COUNT, open, cube, NULL, 0, 1, "bad0.txt", 0, 0.0, &s, &e) == -1 &&
+  check_true(force_checks_run(g, COUNT, open, cube, NULL, 0, 1, "bad0.txt", 0, 0.0, &s, &e) == -1 &&
                   e.msg[0] && access("bad0.txt", F_OK) != 0,
               "every 0 fails");
-  expect_true(force_checks_run(g, COUNT, periodic, slab, ewald, 100, 1, "bad1.txt", 0, 0.0, &s,
+  check_true(force_checks_run(g, COUNT, periodic, slab, ewald, 100, 1, "bad1.txt", 0, 0.0, &s,
                                &e) == -1 && access("bad1.txt", F_OK) != 0,
               "periodic non-cube fails");
-  expect_true(force_checks_run(g, COUNT, periodic, cube, NULL, 100, 1, "bad2.txt", 0, 0.0, &s,
+  check_true(force_checks_run(g, COUNT, periodic, cube, NULL, 100, 1, "bad2.txt", 0, 0.0, &s,
                                &e) == -1 && access("bad2.txt", F_OK) != 0,
               "periodic without a table fails");
-  expect_true(force_checks_run(g, COUNT, open, cube, NULL, 100, 0, "bad3.txt", 0, 0.0, &s, &e) ==
+  check_true(force_checks_run(g, COUNT, open, cube, NULL, 100, 0, "bad3.txt", 0, 0.0, &s, &e) ==
                   -1 && access("bad3.txt", F_OK) != 0,
               "0 threads fails");
-  expect_true(force_checks_run(g, COUNT, open, cube, NULL, 100, 1, "no_such_dir/x.txt", 0, 0.0,
+  check_true(force_checks_run(g, COUNT, open, cube, NULL, 100, 1, "no_such_dir/x.txt", 0, 0.0,
                                &s, &e) == -1 && strstr(e.msg, "no_such_dir") != NULL,
               "unwritable path fails and names it");
 }
@@ -412,6 +393,6 @@ int main(void) {
   check_bad_input(g, &open, &periodic, ewald);
   ewald_table_free(ewald);
   free(g);
-  if (failures) printf("%d failures\n", failures);
-  return failures ? 1 : 0;
+  if (check_failures) printf("%d check_failures\n", check_failures);
+  return check_status();
 }

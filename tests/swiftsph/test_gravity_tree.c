@@ -33,20 +33,9 @@
 #include "gravity/gravity_tasks.h"
 #include "gravity/softening.h"
 #include "gravity/truncation.h"
+#include "check_support.h"
 
 enum { SPLIT_SIZE = 400, MAX_DEPTH = 30 };
-
-static int failures;
-
-static void check(const char *what, double value, double bound) {
-  const int ok = value <= bound;
-  printf("%-58s %.3e  (bound %.3e) %s\n", what, value, bound, ok ? "ok" : "FAIL");
-  if (!ok) failures++;
-}
-
-static double uniform(double lo, double hi) {
-  return lo + (hi - lo) * ((double)rand() + 0.5) / ((double)RAND_MAX + 1.0);
-}
 
 /* ---- a hand-built octree ---- */
 
@@ -184,9 +173,9 @@ static void force_loop(const struct gravity_props *gp, struct space *s,
 static void plummer(struct gpart *g, int n, const double centre[3], double a,
                     double mass, double eps) {
   for (int i = 0; i < n; i++) {
-    const double u = uniform(0.0, 0.99);
+    const double u = check_uniform(0.0, 0.99);
     const double r = a / sqrt(pow(u, -2.0 / 3.0) - 1.0);
-    const double cos_t = uniform(-1.0, 1.0), phi = uniform(0.0, 2.0 * acos(-1.0));
+    const double cos_t = check_uniform(-1.0, 1.0), phi = check_uniform(0.0, 2.0 * acos(-1.0));
     const double sin_t = sqrt(1.0 - cos_t * cos_t);
     memset(&g[i], 0, sizeof g[i]);
     g[i].x[0] = centre[0] + r * sin_t * cos(phi);
@@ -283,11 +272,11 @@ static void report(const char *label, struct errors e, double b_med,
                    double b_p99) {
   char what[96];
   snprintf(what, sizeof what, "%s: median rel |da|", label);
-  check(what, e.median, b_med);
+  check_below(what, e.median, b_med);
   snprintf(what, sizeof what, "%s: 99th pct rel |da|", label);
-  check(what, e.p99, b_p99);
+  check_below(what, e.p99, b_p99);
   snprintf(what, sizeof what, "%s: median rel |dphi|", label);
-  check(what, e.pot_median, b_med);
+  check_below(what, e.pot_median, b_med);
 }
 
 static double momentum_residual(const struct gpart *g, int n) {
@@ -313,7 +302,7 @@ static void test_plummer(void) {
   struct sph_error e;
   if (gravity_tensors_alloc(&t.s, &e)) {
     printf("alloc: %s\n", e.msg);
-    failures++;
+    check_failures++;
     return;
   }
   int *sample = malloc(N * sizeof *sample);
@@ -326,12 +315,12 @@ static void test_plummer(void) {
   force_loop(&gp, &t.s, 0);
   report("Plummer 8192 geometric theta=0.5", measure(g, N, sample, N, 1.0, 0.0, 0.0, 0.0),
          3e-4, 3e-3);
-  check("Plummer theta=0.5: |sum m a| / sum m|a|", momentum_residual(g, N), 1e-6);
+  check_below("Plummer theta=0.5: |sum m a| / sum m|a|", momentum_residual(g, N), 1e-6);
   gp.theta_cr = 0.7;
   force_loop(&gp, &t.s, 0);
   report("Plummer 8192 geometric theta=0.7", measure(g, N, sample, N, 1.0, 0.0, 0.0, 0.0),
          1.5e-3, 1.5e-2);
-  check("Plummer theta=0.7: |sum m a| / sum m|a|", momentum_residual(g, N), 1e-6);
+  check_below("Plummer theta=0.7: |sum m a| / sum m|a|", momentum_residual(g, N), 1e-6);
   /* the last loop left a_grav: a_grav_prev of the adaptive criterion */
   gp = open_props(GRAVITY_MAC_ADAPTIVE, 0.7, 1e-3);
   force_loop(&gp, &t.s, 0);
@@ -339,7 +328,7 @@ static void test_plummer(void) {
    * 2.6e-4 (with the moment tensors' norms, which cancel: 5.6e-5, 1.7e-3) */
   report("Plummer 8192 adaptive eps_fmm=1e-3", measure(g, N, sample, N, 1.0, 0.0, 0.0, 0.0),
          3e-5, 6e-4);
-  check("Plummer adaptive: |sum m a| / sum m|a|", momentum_residual(g, N), 1e-6);
+  check_below("Plummer adaptive: |sum m a| / sum m|a|", momentum_residual(g, N), 1e-6);
   free(sample);
   tree_free(&t);
   free(g);
@@ -357,7 +346,7 @@ static void test_partial_activity(void) {
   tree_build(&t, g, N, origin, 15.0, 3, 0, SPLIT_SIZE);
   struct sph_error e;
   if (gravity_tensors_alloc(&t.s, &e)) {
-    failures++;
+    check_failures++;
     return;
   }
   const struct gravity_props gp = open_props(GRAVITY_MAC_GEOMETRIC, 0.6, 0.0);
@@ -384,8 +373,8 @@ static void test_partial_activity(void) {
     worst = fmax(worst, fabs(g[i].potential - ref[i].potential) / fabs(ref[i].potential));
   }
   /* float sums of ~1e3 terms in another order: ~1e-6 */
-  check("partly active: active vs all-active step (max rel)", worst, 2e-5);
-  check("partly active: inactive gparts unchanged", changed, 0.0);
+  check_below("partly active: active vs all-active step (max rel)", worst, 2e-5);
+  check_below("partly active: inactive gparts unchanged", changed, 0.0);
   tree_free(&t);
   free(g);
   free(ref);
@@ -401,7 +390,7 @@ static void test_periodic(void) {
   for (int c = 0; c < 3; c++) plummer(g + c * CLUMP, CLUMP, centres[c], 0.03, 0.2, 0.002);
   for (int i = 3 * CLUMP; i < N; i++) {
     memset(&g[i], 0, sizeof g[i]);
-    for (int k = 0; k < 3; k++) g[i].x[k] = uniform(0.0, 1.0);
+    for (int k = 0; k < 3; k++) g[i].x[k] = check_uniform(0.0, 1.0);
     g[i].mass = (float)(0.4 / (N - 3 * CLUMP));
     g[i].epsilon = 0.002f;
   }
@@ -414,7 +403,7 @@ static void test_periodic(void) {
   tree_build(&t, g, N, origin, 1.0, 4, 1, SPLIT_SIZE);
   struct sph_error e;
   if (gravity_tensors_alloc(&t.s, &e)) {
-    failures++;
+    check_failures++;
     return;
   }
   struct gravity_props gp = open_props(GRAVITY_MAC_GEOMETRIC, 0.7, 0.0);
@@ -437,7 +426,7 @@ static void test_periodic(void) {
          measure(g, N, sample, N, 1.0, gp.r_s, gp.r_cut_max * gp.r_s, 1.0),
          2e-5, 2e-4);
   /* all active: mutual M2L and P2P, pairs cut for both sides alike */
-  check("periodic: |sum m a| / sum m|a|", momentum_residual(g, N), 1e-6);
+  check_below("periodic: |sum m a| / sum m|a|", momentum_residual(g, N), 1e-6);
   free(sample);
   tree_free(&t);
   free(g);
@@ -452,8 +441,8 @@ static void test_timestep(void) {
   g.a_grav[0] = 3.f;
   g.a_grav[1] = 4.f;
   const double dt = gravity_timestep(&gp, &g);
-  check("time step without acceleration is HUGE_VAL", none == HUGE_VAL ? 0.0 : 1.0, 0.0);
-  check("time step sqrt(2 eta eps / |a|)", fabs(dt - sqrt(2.0 * 0.025 * 0.01 / 5.0)) / dt, 1e-6);
+  check_below("time step without acceleration is HUGE_VAL", none == HUGE_VAL ? 0.0 : 1.0, 0.0);
+  check_below("time step sqrt(2 eta eps / |a|)", fabs(dt - sqrt(2.0 * 0.025 * 0.01 / 5.0)) / dt, 1e-6);
 }
 
 /* ---- the benchmark ---- */
@@ -500,6 +489,6 @@ int main(int argc, char **argv) {
   test_plummer();
   test_partial_activity();
   test_periodic();
-  printf("%d failure(s)\n", failures);
-  return failures ? 1 : 0;
+  printf("%d failure(s)\n", check_failures);
+  return check_status();
 }

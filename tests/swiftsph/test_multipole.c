@@ -25,20 +25,9 @@
 #include "gravity/multipole.h"
 #include "gravity/softening.h"
 #include "gravity/truncation.h"
+#include "check_support.h"
 
 enum { P = GRAVITY_ORDER };
-
-static int failures;
-
-static void check(const char *what, double value, double bound) {
-  const int ok = value <= bound;
-  printf("%-52s %.3e  (bound %.3e) %s\n", what, value, bound, ok ? "ok" : "FAIL");
-  if (!ok) failures++;
-}
-
-static double uniform(double lo, double hi) {
-  return lo + (hi - lo) * ((double)rand() + 0.5) / ((double)RAND_MAX + 1.0);
-}
 
 static double norm3(const double v[3]) {
   return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
@@ -51,10 +40,10 @@ static void make_cloud(struct gpart *g, int n, const double centre[3],
   for (int i = 0; i < n; i++) {
     double x[3];
     do
-      for (int k = 0; k < 3; k++) x[k] = uniform(-1.0, 1.0);
+      for (int k = 0; k < 3; k++) x[k] = check_uniform(-1.0, 1.0);
     while (norm3(x) > 1.0);
     for (int k = 0; k < 3; k++) g[i].x[k] = centre[k] + radius * x[k];
-    g[i].mass = (float)uniform(0.5, 1.5);
+    g[i].mass = (float)check_uniform(0.5, 1.5);
     g[i].epsilon = (float)eps;
     g[i].id = i;
   }
@@ -89,7 +78,7 @@ static void check_order(const char *what, double err_near, double x_near,
   const double order = log(err_near / err_far) / log(x_far / x_near);
   printf("%-52s %.2f  (at least %.2f) %s\n", what, order, P + 0.5,
          order >= P + 0.5 ? "ok" : "FAIL");
-  if (order < P + 0.5) failures++;
+  if (order < P + 0.5) check_failures++;
 }
 
 static double remainder_bound(double x /* r / rho */) {
@@ -108,7 +97,7 @@ static void test_point_mass(void) {
   for (int i = 1; i < GRAVITY_NR_MOMENTS; i++) err += fabs(m.M[i]);
   for (int n = 1; n <= P; n++) err += fabs(m.power[n]);
   err += fabs(m.H_max - 0.03) / 0.03;
-  check("P2M point mass: moments, com, r_max, power", err, 1e-6);
+  check_below("P2M point mass: moments, com, r_max, power", err, 1e-6);
 }
 
 static void test_symmetric_pair(void) {
@@ -130,7 +119,7 @@ static void test_symmetric_pair(void) {
     err += fabs(m.M[i] - want);
   }
   err += fabs(m.power[2] - 4.0 * d * d) + fabs(m.power[4] - 4.0 * pow(d, 4));
-  check("P2M symmetric pair: analytic moments and power", err, 1e-12);
+  check_below("P2M symmetric pair: analytic moments and power", err, 1e-12);
 }
 
 static void test_lattice_cube(void) {
@@ -167,7 +156,7 @@ static void test_lattice_cube(void) {
         err += fabs(m.M[i] - want);
       }
   err += fabs(m.r_max - sqrt(3.0) * 1.5 * h);
-  check("P2M lattice cube 4^3: analytic moments, r_max", err, 1e-12);
+  check_below("P2M lattice cube 4^3: analytic moments, r_max", err, 1e-12);
 }
 
 static void test_m2m(void) {
@@ -190,7 +179,7 @@ static void test_m2m(void) {
                           (whole.M[0] * pow(whole.r_max, n)));
   for (int k = 0; k < 3; k++) err = fmax(err, fabs(parent.com[k] - whole.com[k]));
   /* rounding of sums of 200 terms in double */
-  check("M2M = P2M of the union (scaled moments)", err, 1e-12);
+  check_below("M2M = P2M of the union (scaled moments)", err, 1e-12);
   /* The powers through M2M are the binomial bound of the shifted absolute
    * moments: never below the union's exact ones (rounding allowed), never
    * above the crude mass r_max^n. */
@@ -199,10 +188,10 @@ static void test_m2m(void) {
     below = fmax(below, (whole.power[n] - parent.power[n]) / whole.power[n]);
     above = fmax(above, parent.power[n] / (parent.M[0] * pow(parent.r_max, n)) - 1.0);
   }
-  check("M2M powers >= the union's exact powers", below, 1e-12);
-  check("M2M powers <= mass r_max^n", above, 1e-12);
-  check("M2M r_max bound - exact r_max >= 0", whole.r_max - parent.r_max, 0.0);
-  check("M2M H_max", fabs(parent.H_max - 0.06), 1e-8);
+  check_below("M2M powers >= the union's exact powers", below, 1e-12);
+  check_below("M2M powers <= mass r_max^n", above, 1e-12);
+  check_below("M2M r_max bound - exact r_max >= 0", whole.r_max - parent.r_max, 0.0);
+  check_below("M2M H_max", fabs(parent.H_max - 0.06), 1e-8);
 }
 
 /* The expansion's convergence ratio: rho / r for Newton's kernel; the
@@ -229,7 +218,7 @@ static void test_m2p(double r_s, const char *label) {
     double worst = 0.0, worst_pot = 0.0;
     for (int t = 0; t < 20; t++) {
       double dir[3];
-      for (int k = 0; k < 3; k++) dir[k] = uniform(-1.0, 1.0);
+      for (int k = 0; k < 3; k++) dir[k] = check_uniform(-1.0, 1.0);
       const double len = norm3(dir);
       double R[3], x[3], a[3], pot, a_ref[3], pot_ref;
       for (int k = 0; k < 3; k++) {
@@ -244,9 +233,9 @@ static void test_m2p(double r_s, const char *label) {
     char what[96];
     const double bound = remainder_bound(1.0 / convergence_ratio(m.r_max, r, r_s));
     snprintf(what, sizeof what, "M2P %s r/rho=%.1f: max rel |da|", label, ratios[q]);
-    check(what, worst, bound);
+    check_below(what, worst, bound);
     snprintf(what, sizeof what, "M2P %s r/rho=%.1f: max rel |dphi|", label, ratios[q]);
-    check(what, worst_pot, bound);
+    check_below(what, worst_pot, bound);
     errors[q] = worst;
   }
   if (r_s <= 0.0)
@@ -293,11 +282,11 @@ static void test_m2l_l2p(void) {
     }
     char what[96];
     snprintf(what, sizeof what, "M2L+L2P r/(rho_a+rho_b)=%.1f: max rel err", x);
-    check(what, worst, remainder_bound(x));
+    check_below(what, worst, remainder_bound(x));
     /* The mutual M2L sums the same terms for both sides: the forces
      * cancel to double rounding (~1e-16 times a few hundred terms). */
     snprintf(what, sizeof what, "M2L mutual r/rho=%.1f: |sum m a| / sum m|a|", x);
-    check(what, norm3(f_total) / f_scale, 1e-12);
+    check_below(what, norm3(f_total) / f_scale, 1e-12);
     errors[q] = worst;
     xs[q] = x;
   }
@@ -327,7 +316,7 @@ static void test_l2l(void) {
   for (int t = 0; t < 20; t++) {
     double yc[3], yp[3], ac[3], ap[3], pc, pp;
     for (int k = 0; k < 3; k++) {
-      yc[k] = uniform(-0.2, 0.2);
+      yc[k] = check_uniform(-0.2, 0.2);
       yp[k] = yc[k] + d[k];
     }
     gravity_l2p(&child, yc, ac, &pc);
@@ -337,8 +326,8 @@ static void test_l2l(void) {
   }
   struct gravity_local empty = {.touched = 0}, untouched = {.touched = 0};
   gravity_l2l(&untouched, &empty, d);
-  check("L2L exact re-expansion (rel diff of L2P)", worst, 1e-12);
-  check("L2L of an untouched field leaves the child untouched",
+  check_below("L2L exact re-expansion (rel diff of L2P)", worst, 1e-12);
+  check_below("L2L of an untouched field leaves the child untouched",
         untouched.touched, 0);
   (void)zero;
 }
@@ -373,14 +362,14 @@ static void test_derivatives(double r_s, const char *label) {
   }
   char what[96];
   snprintf(what, sizeof what, "D tensors %s vs finite differences", label);
-  check(what, worst, 1e-6);
+  check_below(what, worst, 1e-6);
   /* order 0 and 1 against truncation.h (Newton: factors 1) */
   double fp = 1.0, ff = 1.0;
   if (r_s > 0.0) truncation_factors(r, r_s, &fp, &ff);
   double err = fabs(D[0] - fp / r) * r;
   for (int k = 0; k < 3; k++) err += fabs(D[1 + k] + ff * R[k] / (r * r * r)) * r * r;
   snprintf(what, sizeof what, "D_0, D_1 %s vs truncation.h", label);
-  check(what, err, 1e-14);
+  check_below(what, err, 1e-14);
 }
 
 /* Double-precision P2P of softening.h over all pairs (nearest image not
@@ -419,7 +408,7 @@ static void test_p2p(double r_s, double r_cut, int whole, const char *label) {
   make_cloud(g, N, centre, 0.2, 0.0);
   const integertime_t now = 8;
   for (int i = 0; i < N; i++) {
-    g[i].epsilon = (float)uniform(0.005, 0.03); /* many pairs inside H */
+    g[i].epsilon = (float)check_uniform(0.005, 0.03); /* many pairs inside H */
     g[i].ti_end = i % 5 ? now : now + 4;        /* every fifth inactive */
   }
   const double G = 2.5, shift[3] = {0.0, 0.0, 0.0};
@@ -447,9 +436,9 @@ static void test_p2p(double r_s, double r_cut, int whole, const char *label) {
   char what[96];
   /* float kernel: ~1e-7 per term, sums of 700 terms of mixed sign */
   snprintf(what, sizeof what, "P2P %s vs softening.h (max rel err)", label);
-  check(what, worst, 2e-5);
+  check_below(what, worst, 2e-5);
   snprintf(what, sizeof what, "P2P %s: inactive gparts receive nothing", label);
-  check(what, untouched, 0.0);
+  check_below(what, untouched, 0.0);
 }
 
 /* All active: the mutual loops conserve momentum to float rounding, also
@@ -472,7 +461,7 @@ static void test_p2p_momentum(double r_s, double r_cut, const char *label) {
   /* float accumulations: ~1e-7 relative per sum */
   char what[96];
   snprintf(what, sizeof what, "P2P mutual %s: |sum m a| / sum m|a|", label);
-  check(what, norm3(p) / scale, 1e-6);
+  check_below(what, norm3(p) / scale, 1e-6);
 }
 
 static void test_mac(void) {
@@ -502,7 +491,7 @@ static void test_mac(void) {
   B.a_prev_min = 0.f; /* first step: geometric, 2 > 0.4 * 4.51 */
   gp.theta_cr = 0.4;
   wrong += gravity_mac_accept(&gp, &A, &B, pow(1.01 * r_edge, 2));
-  check("MAC geometric, softening and adaptive edges (wrong)", wrong, 0);
+  check_below("MAC geometric, softening and adaptive edges (wrong)", wrong, 0);
 }
 
 int main(void) {
@@ -526,6 +515,6 @@ int main(void) {
   test_p2p_momentum(0.0, 0.0, "Newton");
   test_p2p_momentum(0.05, 0.15, "cut 0.15");
   test_mac();
-  printf("%d failure(s)\n", failures);
-  return failures ? 1 : 0;
+  printf("%d failure(s)\n", check_failures);
+  return check_status();
 }

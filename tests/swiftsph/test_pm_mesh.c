@@ -27,6 +27,7 @@
 
 #include "gravity/pm_mesh.h"
 #include "gravity/truncation.h"
+#include "check_support.h"
 
 #define PI 3.14159265358979323846
 
@@ -35,23 +36,6 @@
 
 /* SWIFT's default split: r_s = 1.25 mesh cells. */
 #define A_SMOOTH 1.25
-
-static int failures;
-
-static void expect_true(int ok, const char *what) {
-  if (!ok) {
-    printf("FAIL %s\n", what);
-    failures++;
-  }
-}
-
-static void expect_below(const char *what, double got, double bound) {
-  printf("  %-52s %.3e (bound %.3e)\n", what, got, bound);
-  if (!(got <= bound)) {
-    printf("FAIL %s: %.6g exceeds %.6g\n", what, got, bound);
-    failures++;
-  }
-}
 
 /* A deterministic generator of uniform numbers in [0, 1) (64-bit LCG,
  * Knuth's MMIX constants): the test repeats exactly. */
@@ -79,7 +63,7 @@ static struct pm_mesh *make_mesh(int side, double box, double G,
   if (pm_mesh_create(&mesh, side, cube, A_SMOOTH * box / side, G, threads,
                      &e) != 0) {
     printf("FAIL pm_mesh_create: %s\n", e.msg);
-    failures++;
+    check_failures++;
     return NULL;
   }
   return mesh;
@@ -89,7 +73,7 @@ static int compute(struct pm_mesh *mesh, struct gpart *g, size_t count) {
   struct sph_error e;
   if (pm_mesh_compute(mesh, g, count, &e) == 0) return 0;
   printf("FAIL pm_mesh_compute: %s\n", e.msg);
-  failures++;
+  check_failures++;
   return -1;
 }
 
@@ -164,7 +148,7 @@ static void check_wave(const struct wave *w, int side, double box, double G,
   struct gpart *g = malloc(count * sizeof *g);
   struct pm_mesh *mesh = make_mesh(side, box, G, 1);
   if (!g || !mesh) {
-    expect_true(0, "sinusoid: allocation");
+    check_true(0, "sinusoid: allocation");
     free(g);
     pm_mesh_free(mesh);
     return;
@@ -224,10 +208,10 @@ static void check_wave(const struct wave *w, int side, double box, double G,
            w->n[0], w->n[1], w->n[2]);
   snprintf(what[3], 96, "sinusoid n=(%d,%d,%d): acceleration vs transfer",
            w->n[0], w->n[1], w->n[2]);
-  expect_below(what[0], phi_err, bound);
-  expect_below(what[1], phi_exact_err, rounding_bound);
-  expect_below(what[2], acc_err, bound);
-  expect_below(what[3], acc_exact_err, rounding_bound);
+  check_below(what[0], phi_err, bound);
+  check_below(what[1], phi_exact_err, rounding_bound);
+  check_below(what[2], acc_err, bound);
+  check_below(what[3], acc_exact_err, rounding_bound);
   free(g);
   pm_mesh_free(mesh);
 }
@@ -386,7 +370,7 @@ static void test_point_mass(int side, int sources) {
   struct gpart *g = malloc(count * sizeof *g);
   struct pm_mesh *mesh = make_mesh(side, box, 1.0, 1);
   if (!g || !mesh) {
-    expect_true(0, "point mass: allocation");
+    check_true(0, "point mass: allocation");
     free(g);
     pm_mesh_free(mesh);
     return;
@@ -450,21 +434,21 @@ static void test_point_mass(int side, int sources) {
     char what[96];
     snprintf(what, 96, "r = %5.2f cells: max |a - a_Ewald| / |a_long|",
              distance_cells[i]);
-    expect_below(what, acc_err[i], force_bound(distance_cells[i]));
+    check_below(what, acc_err[i], force_bound(distance_cells[i]));
     snprintf(what, 96, "r = %5.2f cells: max |phi - phi_Ewald| / phi_long",
              distance_cells[i]);
-    expect_below(what, pot_err[i], potential_bound(distance_cells[i]));
+    check_below(what, pot_err[i], potential_bound(distance_cells[i]));
   }
   /* Antisymmetric pair forces leave no self-force in exact arithmetic;
    * the field's float storage rounds each of the 64 values interpolated
    * by at most 2^-24 of the largest mesh force, which is the long range's
    * maximum up to the aliases' per mille: the bound, 1.01 of that. */
-  expect_below("self-force |a|, over 2^-24 max |a_long|", self_force /
+  check_below("self-force |a|, over 2^-24 max |a_long|", self_force /
                (0x1p-24 * max_long_range_acceleration(r_s)), 1.01);
   /* The mesh's own potential at the mass, -1 / (sqrt(pi) r_s) plus the
    * images', errs like the potential at r -> 0 above.  Without the self
    * term the error is 1.03 (measured). */
-  expect_below("own potential vs images', over 1 / (sqrt(pi) r_s)",
+  check_below("own potential vs images', over 1 / (sqrt(pi) r_s)",
                self_pot_err, SELF_POTENTIAL_BOUND);
   free(g);
   pm_mesh_free(mesh);
@@ -480,7 +464,7 @@ static void test_uniform_lattice(void) {
   struct gpart *g = malloc(count * sizeof *g);
   struct pm_mesh *mesh = make_mesh(side, box, G, 1);
   if (!g || !mesh) {
-    expect_true(0, "uniform lattice: allocation");
+    check_true(0, "uniform lattice: allocation");
     free(g);
     pm_mesh_free(mesh);
     return;
@@ -506,8 +490,8 @@ static void test_uniform_lattice(void) {
    * every offset) but for the rounding of the positions (~1e-15
    * relative), whose force is ~1e-15 G M / L^2; 1e-10 leaves room for the
    * FFTs' rounding.  The potential is stored as a float: 1e-6. */
-  expect_below("max |a| L^2 / G M", acc_max * box * box / (G * total), 1e-10);
-  expect_below("max |phi - 4 pi G r_s^2 M / V - self| / that", pot_err, 1e-6);
+  check_below("max |a| L^2 / G M", acc_max * box * box / (G * total), 1e-10);
+  check_below("max |phi - 4 pi G r_s^2 M / V - self| / that", pot_err, 1e-6);
   free(g);
   pm_mesh_free(mesh);
 }
@@ -533,7 +517,7 @@ static void test_momentum(struct gpart *g, size_t count) {
    * rounding of each a_grav (2^-24 = 6e-8 of it) and the FFTs' double
    * rounding: at most 6e-8 of sum m |a|. */
   const double net = sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]);
-  expect_below("|sum m a| / sum m |a|", net / scale, 1e-7);
+  check_below("|sum m a| / sum m |a|", net / scale, 1e-7);
 }
 
 struct slice {
@@ -558,13 +542,13 @@ static void test_concurrent(const struct pm_mesh *mesh, struct gpart *serial,
   int started = 0;
   for (int t = 0; t < 2; t++)
     started += pthread_create(&thread[t], NULL, interpolate_slice, &s[t]) == 0;
-  expect_true(started == 2, "concurrent: two threads start");
+  check_true(started == 2, "concurrent: two threads start");
   for (int t = 0; t < started; t++) pthread_join(thread[t], NULL);
   int same = started == 2;
   for (int p = 0; p < count; p++)
     same &= memcmp(serial[p].a_grav, g[p].a_grav, sizeof g[p].a_grav) == 0 &&
             serial[p].potential == g[p].potential;
-  expect_true(same, "concurrent interpolation equals serial");
+  check_true(same, "concurrent interpolation equals serial");
 }
 
 static void reset_results(struct gpart *g, size_t count, float value) {
@@ -590,8 +574,8 @@ static void test_adds(const struct pm_mesh *mesh, const struct gpart *serial,
       added &= inactive || fabsf(g[p].a_grav[a] - want) <= 1.2e-7f;
     }
   }
-  expect_true(added, "interpolation adds to a_grav");
-  expect_true(skipped, "inactive gparts untouched");
+  check_true(added, "interpolation adds to a_grav");
+  check_true(skipped, "inactive gparts untouched");
   for (size_t p = 0; p < count; p += 3) g[p].ti_end = NOW;
 }
 
@@ -618,12 +602,12 @@ static void test_random(void) {
         amax = fmax(amax, fabs(g[p].a_grav[a]));
         diff = fmax(diff, fabs(g[p].a_grav[a] - other[p].a_grav[a]));
       }
-    expect_below("1 vs 2 FFT threads: max |da| / max |a|", diff / amax, 2e-7);
+    check_below("1 vs 2 FFT threads: max |da| / max |a|", diff / amax, 2e-7);
     reset_results(other, count, 0.0f);
     test_concurrent(one, g, other, count);
     test_adds(one, g, other, count);
   } else {
-    expect_true(0, "random particles: set-up");
+    check_true(0, "random particles: set-up");
   }
   free(g);
   free(other);
@@ -645,7 +629,7 @@ static void expect_refused(int side, const double box[3], double r_s,
   snprintf(what, sizeof what, "refused (side %d, box %g %g %g, r_s %g, G %g, "
            "threads %d): got \"%s\"", side, box[0], box[1], box[2], r_s, G,
            threads, e.msg);
-  expect_true(rc == -1 && mesh == NULL && strstr(e.msg, needle1) &&
+  check_true(rc == -1 && mesh == NULL && strstr(e.msg, needle1) &&
                   strstr(e.msg, needle2),
               what);
   if (rc == 0) pm_mesh_free(mesh);
@@ -669,12 +653,12 @@ static void test_bad_input(void) {
   struct gpart g[2] = {make_gpart(good, 1, 1), make_gpart(bad, 1, 1)};
   g[1].id = 777;
   struct sph_error e = {""};
-  expect_true(pm_mesh_compute(mesh, g, 2, &e) == -1 && strstr(e.msg, "777"),
+  check_true(pm_mesh_compute(mesh, g, 2, &e) == -1 && strstr(e.msg, "777"),
               "non-finite position refused, naming the gpart");
   printf("  memory of a 16^3 mesh: %zu bytes\n", pm_mesh_memory_bytes(mesh));
   /* Two padded double meshes (the FFT's and the modes times the Green's
    * function) and the float field: 4 values per point. */
-  expect_true(pm_mesh_memory_bytes(mesh) >=
+  check_true(pm_mesh_memory_bytes(mesh) >=
                   2 * (16 * 16 * 18) * 8 + 16 * 16 * 16 * 4 * 4,
               "memory counts the FFT meshes and the field");
   pm_mesh_free(mesh);
@@ -687,6 +671,6 @@ int main(void) {
   test_uniform_lattice();
   test_random();
   test_bad_input();
-  if (failures) printf("%d failure(s)\n", failures);
-  return failures ? 1 : 0;
+  if (check_failures) printf("%d failure(s)\n", check_failures);
+  return check_status();
 }
