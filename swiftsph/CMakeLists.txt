@@ -38,6 +38,10 @@ if(SWIFTSPH_NATIVE)
   target_compile_options(swiftsph_core PUBLIC -march=native)
 endif()
 
+# swiftsph's own version: `swiftsph --version` and the snapshots' Code group
+# (src/io/build_info.h).
+set(SWIFTSPH_VERSION 0.1.0)
+
 foreach(module kernel hydro gravity params io space timeline engine scenes app)
   include(src/${module}/sources.cmake OPTIONAL)
 endforeach()

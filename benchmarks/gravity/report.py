@@ -165,7 +165,7 @@ def scene_report(name, sc, threads, png):
                  for (cc, s, t), m in sc["runs"].items() if cc == c and "ms_per_step" in m]
         if flags:
             what = ("steps that rebuilt the tree" if c == "swift"
-                    else "steps followed by a rebuild of the cells")
+                    else "steps that rebuilt the cells")
             md.append(f"{'SWIFT' if c == 'swift' else c}: {int(sum(f for f, _ in flags))} "
                       f"of {int(sum(n for _, n in flags))} timed steps are {what} "
                       f"(bit 0 of timesteps.txt's Props).")

@@ -23,8 +23,8 @@ OUT/gravity-runs):
    directory.  Metrics: ms_per_step (median of the "Wall-clock time [ms]"
    of steps 1..STEPS), steps (how many there were), all_active (1 when every
    one of them updated every particle), rebuild_flags (how many of them
-   have bit 0 of the Props column set: for SWIFT, the step rebuilt its
-   tree; for swiftsph, the next step rebuilds its cells), process_s.  swiftsph's wall time
+   have bit 0 of the Props column set: the step rebuilt SWIFT's tree or
+   swiftsph's cells before its work), process_s.  swiftsph's wall time
    of a step does not include its force check (engine.c times the step
    before the modules' after_run); its step 1 check gives a_median, a_p90,
    a_p99 (|a - a_exact| / |a_exact| of every CHECK_EVERY-th particle by ID;
@@ -129,8 +129,8 @@ def step_times(path, particles, steps):
         raise ValueError(f"{path}: no step in 1..{steps}")
     walls = [float(r[wall_col]) for r in chosen]
     active = all(int(r[g_col]) == particles for r in chosen)
-    # Bit 0 of Props: SWIFT's step rebuilt its tree; swiftsph's next step
-    # rebuilds its cells (outputs.c prints cells_stale).
+    # Bit 0 of Props (SWIFT's rebuild bit, also swiftsph's): the step
+    # rebuilt SWIFT's tree or swiftsph's cells before its work.
     rebuilds = sum(int(r[props_col]) & 1 for r in chosen)
     return {"ms_per_step": statistics.median(walls), "steps": len(chosen),
             "all_active": int(active), "rebuild_flags": rebuilds}

@@ -4,7 +4,7 @@ mesh (PM) and the periodic tree forces.
 
 From statistics.txt and the run's snapshots (PartType1) it prints:
   energy_error: (E(t_end) - E(0)) / |E(0)|, E = kinetic + potential
-    (columns 5 and 7), and energy_error_max over the run;
+    (Kin. Energy and Pot. energy), and energy_error_max over the run;
   for the first and last snapshot, dense_mass_fraction_first/_last: the
     mass in the cells of a 32^3 grid holding more than 8 times the mean
     mass (the clumps; the background alone has none), and

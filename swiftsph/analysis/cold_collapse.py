@@ -11,7 +11,7 @@ t = t_ff (2 / pi) (b + sin b cos b).  From statistics.txt and the run's
 snapshots (PartType1) it prints:
   energy_error (at the end), energy_error_max, and energy_error_bounce
     (the largest |E(t) - E(0)| / |E(0)| over 0.9 t_ff < t < 1.2 t_ff),
-    E = kinetic + potential (columns 5 and 7), E(0) = -3/5;
+    E = kinetic + potential (Kin. Energy and Pot. energy), E(0) = -3/5;
   bounce_time_over_tff: the time of the deepest potential energy over
     t_ff (1 for a perfect collapse; discreteness and softening make the
     particles miss the centre slightly, and the bounce a little later);

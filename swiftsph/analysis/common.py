@@ -7,6 +7,7 @@ ctests (tests/swiftsph/scenes.cmake) and benchmarks can grep them.
 """
 import argparse
 import os
+import re
 
 import h5py
 import numpy as np
@@ -22,18 +23,42 @@ def read_snapshot(path):
             ("h", "SmoothingLengths"), ("u", "InternalEnergies"),
             ("rho", "Densities"), ("P", "Pressures"))}
         snap["id"] = gas["ParticleIDs"][...]
-        snap["time"] = float(f["Header"].attrs["Time"])
+        snap["time"] = float(np.ravel(f["Header"].attrs["Time"])[0])
         snap["box"] = np.asarray(f["Header"].attrs["BoxSize"], dtype=float)
         snap["gamma"] = float(f["HydroScheme"].attrs["Adiabatic index"])
     return snap
 
 
+def read_statistics(path):
+    """The columns of a statistics.txt (swiftsph's or SWIFT's) as a dict
+    from each column's label on the header's last line ("Time",
+    "Kin. Energy", ...) to a numpy array.  The labels are separated by two
+    or more spaces, as swiftsimio.load_statistics splits them."""
+    header = None
+    with open(path) as f:
+        for line in f:
+            if not line.startswith("#"):
+                break
+            header = line
+    labels = [x for x in re.split(r"\s{2,}", header[1:].strip()) if x]
+    data = np.atleast_2d(np.loadtxt(path))
+    return {label: data[:, i] for i, label in enumerate(labels)}
+
+
+def total_energy(stats):
+    """Kinetic + internal + potential + radiated energy of each line of
+    read_statistics' columns."""
+    return (stats["Kin. Energy"] + stats["Int. Energy"] + stats["Pot. energy"]
+            + stats["Rad. energy"])
+
+
 def energy_error(stats_path, time):
-    """(E(t) - E(0)) / |E(0)| of column 8 (total energy), at the line of
-    statistics.txt nearest to time (column 1)."""
-    data = np.atleast_2d(np.loadtxt(stats_path))
-    row = np.argmin(np.abs(data[:, 1] - time))
-    return (data[row, 8] - data[0, 8]) / abs(data[0, 8])
+    """(E(t) - E(0)) / |E(0)| of the total energy (total_energy), at the
+    line of statistics.txt nearest to time."""
+    stats = read_statistics(stats_path)
+    energy = total_energy(stats)
+    row = np.argmin(np.abs(stats["Time"] - time))
+    return (energy[row] - energy[0]) / abs(energy[0])
 
 
 def parser(description, default_png):

@@ -6,7 +6,8 @@ the infall; by t = 0.8 the centre has bounced and about half the kinetic
 energy has been thermalised.  From statistics.txt and a snapshot (t = 0.8
 by default) it prints:
   energy_error: (E(t) - E(0)) / |E(0)| at the snapshot's time, E = kinetic
-    + internal + potential (columns 5, 6, 7; E(0) = 0.05 - 2/3 = -0.617),
+    + internal + potential (statistics.txt's Kin. Energy, Int. Energy and
+    Pot. energy; E(0) = 0.05 - 2/3 = -0.617),
     and energy_error_max over the run;
   shock_radius: the centre of the bin of strongest infall (most negative
     mean radial velocity), just outside the shock, and infall_speed_max;

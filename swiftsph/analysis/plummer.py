@@ -3,8 +3,8 @@ Henon units (G = M = 1, E = -1/4, a = 3 pi / 16) must stay in equilibrium.
 
 Reads statistics.txt and the run's snapshots (PartType1) and prints:
   energy_error: (E(t_end) - E(0)) / |E(0)|, E = kinetic + potential
-    (statistics.txt columns 5 and 7), and energy_error_max, the largest
-    |E(t) - E(0)| / |E(0)| of the run;
+    (statistics.txt's Kin. Energy and Pot. energy), and energy_error_max,
+    the largest |E(t) - E(0)| / |E(0)| of the run;
   lagr_rNN_initial, lagr_rNN_final, lagr_rNN_exact, lagr_rNN_drift for
     NN = 10, 50, 90: the radii holding NN% of the mass about the centre of
     mass in the first and last snapshot, the model's a / sqrt(m^(-2/3) - 1)
@@ -41,7 +41,7 @@ def read_dark_matter(path):
         snap = {"x": dm["Coordinates"][...].astype(float),
                 "v": dm["Velocities"][...].astype(float),
                 "m": dm["Masses"][...].astype(float)}
-        snap["time"] = float(f["Header"].attrs["Time"])
+        snap["time"] = float(np.ravel(f["Header"].attrs["Time"])[0])
         snap["box"] = np.asarray(f["Header"].attrs["BoxSize"], dtype=float)
     return snap
 
@@ -57,9 +57,10 @@ def lagrangian_radii(x, m, fractions=FRACTIONS):
 
 def energies(stats_path):
     """Time, kinetic, internal and potential energy from statistics.txt
-    (columns 1, 5, 6 and 7; engine/outputs.c)."""
-    data = np.atleast_2d(np.loadtxt(stats_path))
-    return data[:, 1], data[:, 5], data[:, 6], data[:, 7]
+    (common.read_statistics)."""
+    stats = common.read_statistics(stats_path)
+    return (stats["Time"], stats["Kin. Energy"], stats["Int. Energy"],
+            stats["Pot. energy"])
 
 
 def relative_drift(total):

@@ -89,3 +89,42 @@ const char *io_join(char *path, size_t size, const char *dir, const char *name) 
   snprintf(path, size, "%s/%s", dir, name);
   return path;
 }
+
+int io_read_numbers(hid_t file, const char *object, const char *name, hid_t mem_type,
+                    void *out, hssize_t count) {
+  hid_t attr = H5Aopen_by_name(file, object, name, H5P_DEFAULT, H5P_DEFAULT);
+  if (attr < 0) {
+    fprintf(stderr, "no attribute %s/%s\n", object, name);
+    return -1;
+  }
+  hid_t space = H5Aget_space(attr);
+  const int ok = H5Sget_simple_extent_ndims(space) == 1 &&
+                 H5Sget_simple_extent_npoints(space) == count &&
+                 H5Aread(attr, mem_type, out) >= 0;
+  H5Sclose(space);
+  H5Aclose(attr);
+  if (!ok)
+    fprintf(stderr, "%s/%s is not a 1-D array of %lld\n", object, name, (long long)count);
+  return ok ? 0 : -1;
+}
+
+int io_read_dataset(hid_t file, const char *path, hid_t mem_type, void *out, hsize_t rows,
+                    int components) {
+  hid_t dataset = H5Dopen2(file, path, H5P_DEFAULT);
+  if (dataset < 0) {
+    fprintf(stderr, "no dataset %s\n", path);
+    return -1;
+  }
+  hid_t space = H5Dget_space(dataset);
+  hsize_t dims[2] = {0, 0};
+  const int rank = H5Sget_simple_extent_dims(space, dims, NULL);
+  const int ok = rank == (components == 1 ? 1 : 2) && dims[0] == rows &&
+                 (rank == 1 || dims[1] == (hsize_t)components) &&
+                 H5Dread(dataset, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) >= 0;
+  H5Sclose(space);
+  H5Dclose(dataset);
+  if (!ok)
+    fprintf(stderr, "%s: rank %d, %llu rows: not as expected\n", path, rank,
+            (unsigned long long)dims[0]);
+  return ok ? 0 : -1;
+}

@@ -1,10 +1,12 @@
 /* io_test_support.h - what the io module's tests share: CHECK macros that
- * print file:line and count failures (main returns io_test_status()), and a
+ * print file:line and count failures (main returns io_test_status()), a
  * scratch directory per test run, so a test can see exactly which files a
- * call left behind. */
+ * call left behind, and readers of written files with the plain HDF5 C API
+ * (not the module's own helpers). */
 #ifndef SWIFTSPH_TESTS_IO_TEST_SUPPORT_H
 #define SWIFTSPH_TESTS_IO_TEST_SUPPORT_H
 
+#include <hdf5.h>
 #include <stddef.h>
 
 /* Counts a failure (and prints it) unless ok. */
@@ -45,5 +47,17 @@ void io_remove_scratch_dir(const char *dir);
 
 /* `<dir>/<name>` into path (room for `size` bytes). */
 const char *io_join(char *path, size_t size, const char *dir, const char *name);
+
+/* Reads numeric attribute object/name of file, which must be a 1-D array of
+ * `count` values, as mem_type into out.  Returns 0, or -1 (printed) when
+ * it is missing or has another form. */
+int io_read_numbers(hid_t file, const char *object, const char *name, hid_t mem_type,
+                    void *out, hssize_t count);
+
+/* Reads dataset path of file (rows x components, or rows for 1 component)
+ * as mem_type into out.  Returns 0, or -1 (printed) when it is missing or
+ * has another shape. */
+int io_read_dataset(hid_t file, const char *path, hid_t mem_type, void *out, hsize_t rows,
+                    int components);
 
 #endif

@@ -2,12 +2,22 @@
 pynbody and checks that each gives back the right values in the right units.
 
 Usage: readers_check.py [--dm-only] SNAPSHOT
+       readers_check.py --runs SNAPSHOT...
   SNAPSHOT is what `test_snapshot --write SNAPSHOT` writes: 343 gas
   particles (PartType0) on a 7 x 7 x 7 lattice and 125 dark-matter ones
-  (PartType1) on a 5 x 5 x 5 lattice in a 2 x 3 x 4 box, internal units
-  kpc, 1e10 solar masses (1.98841e43 g) and Gyr; with --dm-only, what
-  `test_snapshot --write-dm-only` writes: the dark matter alone.  The
-  formulas below are test_snapshot.c's.
+  (PartType1) on a 5 x 5 x 5 lattice in a 2 x 3 x 4 box of 2 x 3 x 4
+  cells, internal units kpc, 1e10 solar masses (1.98841e43 g) and Gyr;
+  with --dm-only, what `test_snapshot --write-dm-only` writes: the dark
+  matter alone.  The formulas below are test_snapshot.c's.  With --runs,
+  snapshots of swiftsph runs, whose values are not known here: each reader
+  must open each one with the Header's particle counts.
+
+In both modes each reader also loads regions, which must give exactly the
+particles h5py finds there: swiftsimio.mask + load(mask=...) on a block of
+whole cells (the lower half of the cell grid, or its one cell) gives the
+particles inside it, and on a region that cuts through cells all of those
+inside it and none of the cells it misses; pynbody's take_region the same
+on the block of cells (pynbody reads only cubic grids of cubic cells).
 
 Each reader is checked independently: one that is not installed is reported
 and skipped, one that is installed and fails (including failing to import)
@@ -21,6 +31,7 @@ import sys
 import traceback
 import warnings
 
+import h5py
 import numpy as np
 
 LATTICE = 7
@@ -202,26 +213,181 @@ def check_pynbody(path, with_gas):
     return f"pynbody {pynbody.__version__}: pos in {snap.gas['pos'].units}, {dark_matter}"
 
 
+# ---- Regions ---------------------------------------------------------------------
+
+TYPE_NAMES = {0: "gas", 1: "dark_matter"}
+
+
+class Grid:
+    """A snapshot's cell grid and its particles, read with h5py."""
+
+    def __init__(self, path):
+        with h5py.File(path, "r") as f:
+            meta = f["Cells/Meta-data"].attrs
+            self.size, self.cdim = meta["size"], meta["dimension"]
+            self.origin = f["Cells/Centres"][0] - 0.5 * self.size
+            self.types = [t for t in TYPE_NAMES if f"PartType{t}" in f]
+            self.x = {t: f[f"PartType{t}/Coordinates"][:] for t in self.types}
+            self.ids = {t: f[f"PartType{t}/ParticleIDs"][:] for t in self.types}
+
+    def ids_in(self, lo, hi):
+        """Per type, the sorted IDs of the particles in [lo, hi)."""
+        return {t: np.sort(self.ids[t][np.all((self.x[t] >= lo) & (self.x[t] < hi), axis=1)])
+                for t in self.types}
+
+    def cell_block(self):
+        """The lower half of the grid along each axis (at least one cell)."""
+        return self.origin, self.origin + np.maximum(self.cdim // 2, 1) * self.size
+
+    def inside_grid(self):
+        top = self.origin + self.cdim * self.size
+        return all(np.all((x >= self.origin) & (x < top)) for x in self.x.values())
+
+    def cubic(self):
+        return len(set(self.cdim)) == 1 and np.allclose(self.size, self.size[0])
+
+
+def check_same_ids(what, got, want):
+    """got and want: per type, sorted IDs."""
+    for t in want:
+        if t not in got or not np.array_equal(got[t], want[t]):
+            raise AssertionError(f"{what}: {len(got.get(t, []))} {TYPE_NAMES[t]} particles, "
+                                 f"h5py finds {len(want[t])} in it")
+
+
+def region_of(lo, hi, like):
+    """A swiftsimio region [lo, hi] with the units of `like` (the box)."""
+    import swiftsimio
+
+    return [swiftsimio.cosmo_array([lo[d], hi[d]], like.units, comoving=True,
+                                   scale_factor=1.0, scale_exponent=1) for d in range(3)]
+
+
+def swiftsimio_ids(path, lo, hi):
+    import swiftsimio
+
+    mask = swiftsimio.mask(path)
+    mask.constrain_spatial(region_of(lo, hi, mask.metadata.boxsize))
+    data = swiftsimio.load(path, mask=mask)
+    return {t: np.sort(getattr(data, name).particle_ids.value) for t, name in TYPE_NAMES.items()
+            if hasattr(data, name) and getattr(data.metadata, f"n_{name}") > 0}
+
+
+def check_swiftsimio_regions(path):
+    """A block of whole cells: exactly its particles (the block shrunk by a
+    millionth of a cell, so that its faces do not touch the cells around).
+    A region through cells: everything inside it, less than the whole box
+    when the grid has more than one cell."""
+    grid = Grid(path)
+    lo, hi = grid.cell_block()
+    shrink = 1e-6 * grid.size
+    got = swiftsimio_ids(path, lo + shrink, hi - shrink)
+    if grid.inside_grid():
+        check_same_ids("swiftsimio.mask of a block of cells", got, grid.ids_in(lo, hi))
+    extent = grid.cdim * grid.size
+    lo, hi = grid.origin + 0.3 * extent, grid.origin + 0.55 * extent
+    got = swiftsimio_ids(path, lo, hi)
+    for t, ids in grid.ids_in(lo, hi).items():
+        if not np.all(np.isin(ids, got[t])) or (np.prod(grid.cdim) > 1 and
+                                                len(got[t]) == len(grid.ids[t])):
+            raise AssertionError(f"swiftsimio.mask of a region: {len(got[t])} of the "
+                                 f"{len(ids)} {TYPE_NAMES[t]} particles inside it")
+    return "mask exact"
+
+
+def check_pynbody_regions(path):
+    import pynbody
+
+    grid = Grid(path)
+    if not grid.cubic() or not grid.inside_grid():
+        return "take_region skipped (not a cubic grid)"
+    lo, hi = grid.cell_block()
+    shrink = 1e-6 * grid.size[0]
+    snap = pynbody.load(path, take_region=pynbody.filt.Cuboid(*(lo + shrink), *(hi - shrink)))
+    families = {0: "gas", 1: "dm"}
+    got = {t: np.sort(np.asarray(getattr(snap, families[t])["iord"])) for t in grid.types}
+    check_same_ids("pynbody take_region of a block of cells", got, grid.ids_in(lo, hi))
+    return "take_region exact"
+
+
+# ---- swiftsph's runs --------------------------------------------------------------
+
+def header_counts(path):
+    with h5py.File(path, "r") as f:
+        return f["Header"].attrs["NumPart_ThisFile"][:2].astype(int)
+
+
+def check_swiftsimio_run(path):
+    import swiftsimio
+
+    data = swiftsimio.load(path)
+    counts = header_counts(path)
+    check_equal("n_gas, n_dark_matter", [data.metadata.n_gas, data.metadata.n_dark_matter],
+                list(counts))
+    if counts[0]:
+        check_equal("gas rows", len(data.gas.coordinates), counts[0])
+        for info in ["hydro_info", "viscosity_info", "diffusion_info"]:
+            getattr(data.metadata, info)
+    for info in ["code_info", "compiler_info"]:
+        getattr(data.metadata, info)
+    return check_swiftsimio_regions(path)
+
+
+def check_yt_run(path):
+    import yt
+
+    yt.set_log_level(40)
+    ad = yt.load(path).all_data()
+    counts = header_counts(path)
+    for t in (0, 1):
+        if counts[t]:
+            check_equal(f"PartType{t} rows", len(ad[f"PartType{t}", "ParticleIDs"]), counts[t])
+    return "loaded"
+
+
+def check_pynbody_run(path):
+    import pynbody
+
+    snap = pynbody.load(path)
+    check_equal("gas, dm", [len(snap.gas), len(snap.dm)], list(header_counts(path)))
+    return check_pynbody_regions(path)
+
+
+def check_runs(check, paths):
+    return "; ".join(f"{path.rsplit('/', 1)[-1]} {check(path)}" for path in paths)
+
+
 READERS = {"swiftsimio": check_swiftsimio, "yt": check_yt, "pynbody": check_pynbody}
+RUN_READERS = {"swiftsimio": check_swiftsimio_run, "yt": check_yt_run,
+               "pynbody": check_pynbody_run}
+
+
+def checks(args):
+    """Each reader's check of the snapshots named by the arguments."""
+    if args[:1] == ["--runs"] and len(args) > 1:
+        return {name: lambda c=check: check_runs(c, args[1:])
+                for name, check in RUN_READERS.items()}
+    with_gas = args[:1] != ["--dm-only"]
+    paths = args if with_gas else args[1:]
+    if len(paths) != 1:
+        sys.exit("usage: readers_check.py [--dm-only] SNAPSHOT | --runs SNAPSHOT...")
+    regions = {"swiftsimio": check_swiftsimio_regions, "pynbody": check_pynbody_regions}
+    return {name: lambda c=check, r=regions.get(name): c(paths[0], with_gas) +
+            (f", {r(paths[0])}" if r else "") for name, check in READERS.items()}
 
 
 def main():
-    args = sys.argv[1:]
-    with_gas = args[:1] != ["--dm-only"]
-    if not with_gas:
-        args = args[1:]
-    if len(args) != 1:
-        sys.exit("usage: readers_check.py [--dm-only] SNAPSHOT")
+    reader_checks = checks(sys.argv[1:])
     # Debian's matplotlib toolkits next to the venv's matplotlib: harmless.
     warnings.filterwarnings("ignore", message="Unable to import Axes3D")
     passed = failed = skipped = 0
-    for name, check in READERS.items():
+    for name, check in reader_checks.items():
         if importlib.util.find_spec(name) is None:
             print(f"SKIP {name}: not installed (scripts/python-env installs it)")
             skipped += 1
             continue
         try:
-            print(f"PASS {check(args[0], with_gas)}")
+            print(f"PASS {name}: {check()}")
             passed += 1
         except Exception:  # any failure of an installed reader fails the test
             print(f"FAIL {name}:\n{traceback.format_exc()}")

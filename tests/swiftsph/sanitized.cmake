@@ -19,6 +19,7 @@ function(sph_add_sanitized_test name flags)
   set(exe ${name}_${suffix})
   add_executable(${exe} ${name}.c physics_support.c ${sph_sanitized_sources}
                         ${QSCHED_SOURCES})
+  add_dependencies(${exe} swiftsph_build_info) # its generated build_info.c
   target_include_directories(${exe} PRIVATE ${sph_dir}/src ${QSCHED_GENERATED_INCLUDE}
                              ${QSCHED_SOURCE_DIR} ${SWIFTSPH_DEP_INCLUDES})
   target_compile_definitions(${exe} PRIVATE ${SWIFTSPH_DEP_DEFINITIONS})

@@ -6,7 +6,7 @@
  * shocks, viscous heating and conduction all act) to t = 0.2, with dt_max
  * large so that the CFL condition sets each particle's step.  After every
  * step all particles are predicted to the current time and
- * outputs_conserved() gives the totals.
+ * statistics_conserved() gives the totals.
  *
  * 1. Individual steps, CFL 0.05 (~230 steps): at least two time bins must
  *    be in use.  The scheme conserves energy and momentum exactly in its
@@ -41,7 +41,7 @@
 #include <math.h>
 #include <stdio.h>
 
-#include "engine/outputs.h"
+#include "engine/statistics.h"
 #include "physics_support.h"
 
 #define DENSITY_ENERGY "SPH:formulation:density_energy"
@@ -57,7 +57,7 @@ struct run_result {
 
 static double total_energy(const struct engine *e, double p[3]) {
   struct conserved c;
-  outputs_conserved(e, &c);
+  statistics_conserved(e, &c);
   for (int k = 0; k < 3; k++) p[k] = c.momentum[k];
   return c.kinetic + c.internal;
 }

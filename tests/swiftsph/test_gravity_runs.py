@@ -40,6 +40,11 @@ except ImportError as missing:
     print("skipped: %s" % missing)
     sys.exit(77)  # ctest's SKIP_RETURN_CODE
 
+# statistics.txt's reader of the analysis scripts
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                "..", "..", "swiftsph", "analysis"))
+import common  # noqa: E402
+
 PERIOD = 2 * math.pi
 ORBITS = 5
 
@@ -155,8 +160,8 @@ InitialConditions:
         separation = pos[1] - pos[0]
         phase = max(phase, np.linalg.norm(separation - [r_p, 0, 0]) / (a * k))
         pericentre = max(pericentre, abs(np.linalg.norm(separation) - r_p) / a)
-    stats = np.loadtxt(os.path.join(directory, "statistics.txt"))
-    energy = stats[:, 8]
+    stats = common.read_statistics(os.path.join(directory, "statistics.txt"))
+    energy = common.total_energy(stats)
     energy_drift = np.max(np.abs(energy / energy[0] - 1))
     problems = []
     if not phase <= ORBIT_PHASE_BOUND_PER_ORBIT:

@@ -439,9 +439,25 @@ static void test_foreach_order(void) {
   params_destroy(p);
 }
 
+/* Reads every parameter with its getter, as a run that uses them all. */
+static void read_all(const struct params *p) {
+  double v[3];
+  for (int i = 0; i < NSPECS; i++) {
+    const char *name = specs[i].name;
+    switch (specs[i].type) {
+      case PARAM_INT: (void)params_int(p, name); break;
+      case PARAM_DOUBLE: (void)params_double(p, name); break;
+      case PARAM_BOOL: (void)params_bool(p, name); break;
+      case PARAM_STRING: (void)params_string(p, name); break;
+      case PARAM_VEC3: params_vec3(p, name, v); break;
+    }
+  }
+}
+
 static void test_round_trip(void) {
   struct sph_error e = {{0}};
   struct params *p = layered_store();
+  read_all(p);
   const char *used = temp_path("used.yml");
   CHECK(params_write_used(p, used, &e) == 0);
   const char *text = read_text(used);
@@ -471,6 +487,52 @@ static void test_round_trip(void) {
   CHECK(params_read_file(again, used, &e) == 0);
   CHECK(params_validate(again, &e) == 0);
   CHECK(params_double(again, "SPH:CFL_condition") == 0.4);
+  params_destroy(again);
+  params_destroy(p);
+}
+
+/* used_parameters.yml holds what was read (given or default), and
+ * unused_parameters.yml what was given but not read; params_foreach and
+ * params_is_given are no reads. */
+static void test_used_and_unused(void) {
+  struct sph_error e = {{0}};
+  struct params *p = layered_store();
+  char buf[4096] = "";
+  params_foreach(p, append_pair, buf);
+  CHECK(params_is_given(p, "SPH:kernel"));
+  CHECK(params_double(p, "TimeIntegration:time_end") == 0.05); /* file */
+  CHECK(params_double(p, "SPH:CFL_condition") == 0.2);         /* -P */
+  CHECK(strcmp(params_string(p, "Output:basename"), "output") == 0); /* default */
+  const char *used = temp_path("used_only.yml");
+  const char *unused = temp_path("unused.yml");
+  CHECK(params_write_used(p, used, &e) == 0);
+  CHECK(params_write_unused(p, unused, &e) == 0);
+  const char *text = read_text(used);
+  CHECK(strstr(text, "time_end:") != NULL);
+  CHECK(strstr(text, "CFL_condition:") != NULL);
+  CHECK(strstr(text, "basename:") != NULL);
+  CHECK(strstr(text, "kernel:") == NULL);
+  CHECK(strstr(text, "use_balsara:") == NULL);
+  CHECK(strstr(text, "Scene:") == NULL); /* no section without a read key */
+  text = read_text(unused);
+  /* given in the file or as a scene default, never read */
+  CHECK(strstr(text, "/good.yml:5] smoothing kernel") != NULL);
+  CHECK(strstr(text, "box_size:") != NULL);
+  CHECK(strstr(text, "# [scene default] initial conditions") != NULL);
+  /* read, or never given */
+  CHECK(strstr(text, "time_end:") == NULL);
+  CHECK(strstr(text, "CFL_condition:") == NULL);
+  CHECK(strstr(text, "use_balsara:") == NULL);
+  CHECK(strstr(text, "dt_min:") != NULL); /* given, not read */
+  CHECK(strstr(text, "Output:") == NULL);
+
+  /* both re-read as parameter files */
+  struct params *again = create();
+  CHECK(params_read_file(again, unused, &e) == 0);
+  CHECK(params_read_file(again, used, &e) == 0);
+  CHECK(params_validate(again, &e) == 0);
+  CHECK(strcmp(params_string(again, "SPH:kernel"), "wendland_c2") == 0);
+  CHECK(params_double(again, "SPH:CFL_condition") == 0.2);
   params_destroy(again);
   params_destroy(p);
 }
@@ -512,6 +574,7 @@ int main(void) {
   test_file_errors();
   test_foreach_order();
   test_round_trip();
+  test_used_and_unused();
   test_help();
   if (failures) {
     fprintf(stderr, "%d check(s) failed; inputs kept in %s\n", failures,

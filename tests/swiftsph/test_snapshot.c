@@ -19,12 +19,14 @@
  * gas; readers_check.py knows the same formulas. */
 #define _POSIX_C_SOURCE 200809L
 
+#include "io/build_info.h"
 #include "io/snapshot.h"
 #include "io/units.h"
 #include "io_test_support.h"
 
 #include <hdf5.h>
 #include <math.h>
+#include <quicksched.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -229,23 +231,45 @@ static const struct io_attribute GRAVITY[] = {
     {"MAC", "geometric", 0},
 };
 
+static const struct io_attribute UNUSED_PARAMETERS[] = {
+    {"Gravity:eta", NULL, 0.025},
+};
+
+/* G (cm^3 g^-1 s^-2) and the Boltzmann constant (erg/K). */
+static const struct io_constant CONSTANTS[] = {
+    {"newton_G", 6.67430e-8, {-1, 3, -2, 0, 0}},
+    {"boltzmann_k", 1.380649e-16, {1, 2, -2, 0, -1}},
+};
+
+static const double TIME_BASE = 0x1p-50;
+static const double INITIAL_MASS[SNAPSHOT_PARTICLE_TYPES] = {1.5, 2.5};
+
+/* 2 x 3 x 4 cells of side 1 fill BOX. */
+static const struct snapshot_cells GRID = {{2, 3, 4}, {0, 0, 0}, {1, 1, 1}};
+
 /* The header of a run with hydro, and with self gravity when gravity. */
 static struct snapshot_header make_header(int gravity, double time) {
   struct snapshot_header h = {
       .time = time,
+      .time_base = TIME_BASE,
       .periodic = 1,
       .units = &TEST_UNITS,
-      .hydro = 1,
-      .self_gravity = gravity,
+      .policies = SNAPSHOT_POLICY_STEAL | SNAPSHOT_POLICY_HYDRO |
+                  (gravity ? SNAPSHOT_POLICY_SELF_GRAVITY : 0u),
       .hydro_scheme = HYDRO,
       .hydro_scheme_count = sizeof HYDRO / sizeof HYDRO[0],
       .gravity_scheme = GRAVITY,
       .gravity_scheme_count = sizeof GRAVITY / sizeof GRAVITY[0],
       .parameters = PARAMETERS,
       .parameter_count = sizeof PARAMETERS / sizeof PARAMETERS[0],
+      .unused_parameters = UNUSED_PARAMETERS,
+      .unused_parameter_count = sizeof UNUSED_PARAMETERS / sizeof UNUSED_PARAMETERS[0],
+      .constants = CONSTANTS,
+      .constant_count = sizeof CONSTANTS / sizeof CONSTANTS[0],
       .run_name = "io test run",
   };
   memcpy(h.box, BOX, sizeof h.box);
+  memcpy(h.initial_mass, INITIAL_MASS, sizeof h.initial_mass);
   return h;
 }
 
@@ -258,7 +282,7 @@ struct counts {
  * their fields, each type only when it has particles (a run without gas
  * has no hydro); returns snapshot_write's result. */
 static int write_particles(const char *path, struct counts c, double time,
-                           struct sph_error *e) {
+                           const struct snapshot_cells *grid, struct sph_error *e) {
   struct test_particle *gas = make_particles(c.gas);
   struct test_dm_particle *dm = make_dm_particles(c.dm);
   struct io_field gas_fields[FIELDS], dm_fields[DM_FIELDS];
@@ -269,8 +293,11 @@ static int write_particles(const char *path, struct counts c, double time,
   if (c.gas > 0) groups[count++] = (struct io_particle_group){0, c.gas, gas_fields, FIELDS};
   if (c.dm > 0) groups[count++] = (struct io_particle_group){1, c.dm, dm_fields, DM_FIELDS};
   struct snapshot_header h = make_header(c.dm > 0, time);
-  h.hydro = c.gas > 0;
-  if (!h.hydro) h.hydro_scheme_count = 0;
+  h.cells = grid;
+  if (c.gas == 0) {
+    h.policies &= ~(unsigned)SNAPSHOT_POLICY_HYDRO;
+    h.hydro_scheme_count = 0;
+  }
   const int status = snapshot_write(path, &h, groups, count, e);
   free(dm);
   free(gas);
@@ -279,40 +306,20 @@ static int write_particles(const char *path, struct counts c, double time,
 
 /* Writes n gas particles only. */
 static int write_lattice(const char *path, long long n, double time, struct sph_error *e) {
-  return write_particles(path, (struct counts){n, 0}, time, e);
+  return write_particles(path, (struct counts){n, 0}, time, NULL, e);
 }
 
 /* ---- Reading back with the plain HDF5 API ------------------------------------- */
 
-/* Reads numeric attribute object/name, which must be a 1-D array of `count`
- * values, as mem_type. */
-static int read_numbers(hid_t file, const char *object, const char *name, hid_t mem_type,
-                        void *out, hssize_t count) {
-  hid_t attr = H5Aopen_by_name(file, object, name, H5P_DEFAULT, H5P_DEFAULT);
-  if (attr < 0) {
-    fprintf(stderr, "no attribute %s/%s\n", object, name);
-    return -1;
-  }
-  hid_t space = H5Aget_space(attr);
-  const int ok = H5Sget_simple_extent_ndims(space) == 1 &&
-                 H5Sget_simple_extent_npoints(space) == count &&
-                 H5Aread(attr, mem_type, out) >= 0;
-  H5Sclose(space);
-  H5Aclose(attr);
-  if (!ok)
-    fprintf(stderr, "%s/%s is not a 1-D array of %lld\n", object, name, (long long)count);
-  return ok ? 0 : -1;
-}
-
 static void check_double(hid_t file, const char *object, const char *name, double want) {
   double got = NAN;
-  CHECK(read_numbers(file, object, name, H5T_NATIVE_DOUBLE, &got, 1) == 0);
+  CHECK(io_read_numbers(file, object, name, H5T_NATIVE_DOUBLE, &got, 1) == 0);
   io_check_close(got, want, 1e-12, __FILE__, __LINE__, name);
 }
 
 static void check_int(hid_t file, const char *object, const char *name, long long want) {
   long long got = -12345;
-  CHECK(read_numbers(file, object, name, H5T_NATIVE_LLONG, &got, 1) == 0);
+  CHECK(io_read_numbers(file, object, name, H5T_NATIVE_LLONG, &got, 1) == 0);
   if (got != want) fprintf(stderr, "%s/%s is %lld, want %lld\n", object, name, got, want);
   CHECK(got == want);
 }
@@ -346,28 +353,6 @@ static void check_string(hid_t file, const char *object, const char *name,
                 name);
 }
 
-/* Reads dataset path (rows x components, or rows for 1 component) as mem_type. */
-static int read_dataset(hid_t file, const char *path, hid_t mem_type, void *out,
-                        hsize_t rows, int components) {
-  hid_t dataset = H5Dopen2(file, path, H5P_DEFAULT);
-  if (dataset < 0) {
-    fprintf(stderr, "no dataset %s\n", path);
-    return -1;
-  }
-  hid_t space = H5Dget_space(dataset);
-  hsize_t dims[2] = {0, 0};
-  const int rank = H5Sget_simple_extent_dims(space, dims, NULL);
-  const int ok = rank == (components == 1 ? 1 : 2) && dims[0] == rows &&
-                 (rank == 1 || dims[1] == (hsize_t)components) &&
-                 H5Dread(dataset, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) >= 0;
-  H5Sclose(space);
-  H5Dclose(dataset);
-  if (!ok)
-    fprintf(stderr, "%s: rank %d, %llu rows: not as expected\n", path, rank,
-            (unsigned long long)dims[0]);
-  return ok ? 0 : -1;
-}
-
 static int has_file_type(hid_t file, const char *path, hid_t want) {
   hid_t dataset = H5Dopen2(file, path, H5P_DEFAULT);
   hid_t type = dataset < 0 ? -1 : H5Dget_type(dataset);
@@ -379,35 +364,176 @@ static int has_file_type(hid_t file, const char *path, hid_t want) {
 
 /* ---- Checks of a written file ------------------------------------------------- */
 
-static void check_header(hid_t file, struct counts c, double time) {
-  double box[3] = {0}, mass_table[7] = {1};
-  long long this_file[7] = {0}, total[7] = {0}, high[7] = {1}, can_have[7] = {0};
-  CHECK(read_numbers(file, "Header", "BoxSize", H5T_NATIVE_DOUBLE, box, 3) == 0);
-  for (int axis = 0; axis < 3; axis++)
-    CHECK(box[axis] == BOX[axis]);
-  CHECK(read_numbers(file, "Header", "NumPart_ThisFile", H5T_NATIVE_LLONG, this_file, 7) ==
-        0);
-  CHECK(read_numbers(file, "Header", "NumPart_Total", H5T_NATIVE_LLONG, total, 7) == 0);
-  CHECK(read_numbers(file, "Header", "NumPart_Total_HighWord", H5T_NATIVE_LLONG, high, 7) ==
-        0);
-  CHECK(read_numbers(file, "Header", "MassTable", H5T_NATIVE_DOUBLE, mass_table, 7) == 0);
-  CHECK(read_numbers(file, "Header", "CanHaveTypes", H5T_NATIVE_LLONG, can_have, 7) == 0);
+/* Each type's count in the Header's per-type arrays. */
+static void check_header_counts(hid_t file, struct counts c) {
+  const char *names[4] = {"NumPart_ThisFile", "NumPart_Total", "TotalNumberOfParticles",
+                          "CanHaveTypes"};
+  long long counts[4][7] = {{0}}, high[7] = {1};
+  for (int k = 0; k < 4; k++)
+    CHECK(io_read_numbers(file, "Header", names[k], H5T_NATIVE_LLONG, counts[k], 7) == 0);
+  CHECK(io_read_numbers(file, "Header", "NumPart_Total_HighWord", H5T_NATIVE_LLONG, high,
+                        7) == 0);
   const long long want[7] = {c.gas, c.dm};
   for (int type = 0; type < 7; type++) {
-    CHECK(this_file[type] == want[type] && total[type] == want[type] && high[type] == 0);
-    CHECK(can_have[type] == (want[type] > 0));
+    for (int k = 0; k < 3; k++)
+      CHECK(counts[k][type] == want[type]);
+    CHECK(high[type] == 0);
+    CHECK(counts[3][type] == (want[type] > 0));
   }
+}
+
+/* Per-type tables of doubles: masses are datasets (MassTable 0), the
+ * initial means are the caller's, the gas holds energies, no shift. */
+static void check_header_tables(hid_t file) {
+  double mass_table[7] = {1}, initial[7] = {0}, entropy_flags[7] = {1}, shift[3] = {1};
+  CHECK(io_read_numbers(file, "Header", "MassTable", H5T_NATIVE_DOUBLE, mass_table, 7) ==
+        0);
+  CHECK(io_read_numbers(file, "Header", "InitialMassTable", H5T_NATIVE_DOUBLE, initial, 7) ==
+        0);
+  CHECK(io_read_numbers(file, "Header", "Flag_Entropy_ICs", H5T_NATIVE_DOUBLE, entropy_flags,
+                        7) == 0);
+  CHECK(io_read_numbers(file, "Header", "Shift", H5T_NATIVE_DOUBLE, shift, 3) == 0);
   for (int type = 0; type < 7; type++)
-    CHECK(mass_table[type] == 0.0);
+    CHECK(mass_table[type] == 0.0 && initial[type] == INITIAL_MASS[type] &&
+          entropy_flags[type] == 0.0);
+  CHECK(shift[0] == 0.0 && shift[1] == 0.0 && shift[2] == 0.0);
+}
+
+/* Header/PartTypeNames: SWIFT's seven names as fixed-length strings. */
+static void check_type_names(hid_t file) {
+  static const char *const want[7] = {"Gas", "DM", "DMBackground", "Sink",
+                                      "Stars", "BH", "Neutrino"};
+  check_int(file, "Header", "NumPartTypes", 7);
+  hid_t dataset = H5Dopen2(file, "Header/PartTypeNames", H5P_DEFAULT);
+  CHECK(dataset >= 0);
+  if (dataset < 0) return;
+  hid_t type = H5Dget_type(dataset);
+  const size_t width = H5Tget_size(type);
+  char names[7 * 64] = {0};
+  CHECK(H5Tget_class(type) == H5T_STRING && !H5Tis_variable_str(type) && width <= 64);
+  if (width <= 64 && H5Dread(dataset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, names) >= 0) {
+    for (int t = 0; t < 7; t++)
+      CHECK_TEXT(names + t * width, want[t]);
+  }
+  H5Tclose(type);
+  H5Dclose(dataset);
+}
+
+static void check_header(hid_t file, struct counts c, double time) {
+  double box[3] = {0};
+  CHECK(io_read_numbers(file, "Header", "BoxSize", H5T_NATIVE_DOUBLE, box, 3) == 0);
+  for (int axis = 0; axis < 3; axis++)
+    CHECK(box[axis] == BOX[axis]);
+  check_header_counts(file, c);
+  check_header_tables(file);
+  check_type_names(file);
   check_int(file, "Header", "NumFilesPerSnapshot", 1);
+  check_int(file, "Header", "ThisFile", 0);
+  check_int(file, "Header", "Virtual", 0);
   check_int(file, "Header", "Dimension", 3);
   check_double(file, "Header", "Time", time);
+  check_double(file, "Header", "TimeBase_dt", TIME_BASE);
+  check_double(file, "Header", "TimeBase_dloga", 0.0);
   check_double(file, "Header", "Redshift", 0.0);
   check_double(file, "Header", "Scale-factor", 1.0);
   check_string(file, "Header", "Code", "SWIFT");
   check_string(file, "Header", "RunName", "io test run");
-  char date[64];
-  CHECK_CONTAINS(read_string(file, "Header", "Snapshot date", date, sizeof date), " UTC");
+  check_string(file, "Header", "OutputType", "FullVolume");
+  check_string(file, "Header", "SelectOutput", "Default");
+  char text[300], host[256] = "";
+  CHECK_CONTAINS(read_string(file, "Header", "SnapshotDate", text, sizeof text), " UTC");
+  gethostname(host, sizeof host - 1);
+  check_string(file, "Header", "System", host);
+}
+
+/* The build's description (io/build_info.h) and the libraries'. */
+static void check_code(hid_t file) {
+  const struct build_info *b = build_info();
+  check_string(file, "Code", "Code", "SWIFT");
+  check_string(file, "Code", "Program", "swiftsph");
+  check_string(file, "Code", "Code Version", b->version);
+  check_string(file, "Code", "Git Revision", b->git_revision);
+  check_string(file, "Code", "Git Branch", b->git_branch);
+  check_string(file, "Code", "Git Date", b->git_date);
+  check_string(file, "Code", "Compiler Name", b->compiler_name);
+  check_string(file, "Code", "Compiler Version", b->compiler_version);
+  check_string(file, "Code", "CFLAGS", b->cflags);
+  check_string(file, "Code", "Configuration options", b->configuration);
+  check_string(file, "Code", "libquicksched version", qsched_version());
+  check_string(file, "Code", "MPI library", "Non-MPI version of swiftsph");
+  char text[300];
+  CHECK_CONTAINS(read_string(file, "Code", "FFTW library version", text, sizeof text),
+                 "fftw-3");
+  CHECK_CONTAINS(read_string(file, "Code", "HDF5 library version", text, sizeof text),
+                 "1.");
+  CHECK_CONTAINS(read_string(file, "Code", "Program description", text, sizeof text),
+                 "not SWIFT");
+}
+
+/* All of SWIFT's 31 policies, 1 for those of make_header. */
+static void check_policies(hid_t file, struct counts c) {
+  H5O_info_t info;
+  CHECK(H5Oget_info_by_name(file, "Policy", &info, H5P_DEFAULT) >= 0 &&
+        info.num_attrs == 31);
+  check_int(file, "Policy", "steal", 1);
+  check_int(file, "Policy", "hydro", c.gas > 0);
+  check_int(file, "Policy", "self gravity", c.dm > 0);
+  check_int(file, "Policy", "cosmological integration", 0);
+  check_int(file, "Policy", "reconstruct multi-poles", 0);
+  check_int(file, "Policy", "time-step limiter", 0);
+  check_int(file, "Policy", "no_io", 0);
+}
+
+/* A run without cosmology: SWIFT's full set of the model's attributes. */
+static void check_cosmology(hid_t file) {
+  H5O_info_t info;
+  CHECK(H5Oget_info_by_name(file, "Cosmology", &info, H5P_DEFAULT) >= 0 &&
+        info.num_attrs == 39);
+  check_int(file, "Cosmology", "Cosmological run", 0);
+  check_double(file, "Cosmology", "Scale-factor", 1.0);
+  check_double(file, "Cosmology", "Redshift", 0.0);
+  check_double(file, "Cosmology", "h", 1.0);
+  check_double(file, "Cosmology", "w", -1.0);
+  check_double(file, "Cosmology", "Omega_m", 0.0);
+  check_double(file, "Cosmology", "H0 [internal units]", 0.0);
+}
+
+/* CGS as given, InternalUnits converted: G in kpc^3 / (1e10 Msun Gyr^2). */
+static void check_constants(hid_t file) {
+  check_double(file, "PhysicalConstants/CGS", "newton_G", 6.67430e-8);
+  const double length = TEST_UNITS.length_cgs, mass = TEST_UNITS.mass_cgs,
+               t = TEST_UNITS.time_cgs;
+  check_double(file, "PhysicalConstants/InternalUnits", "newton_G",
+               6.67430e-8 * mass * t * t / (length * length * length));
+  check_double(file, "PhysicalConstants/InternalUnits", "boltzmann_k",
+               1.380649e-16 * t * t / (mass * length * length));
+}
+
+/* The groups a run without that physics still has (readers open them). */
+static void check_empty_physics(hid_t file) {
+  H5G_info_t group;
+  H5O_info_t object;
+  CHECK(H5Gget_info_by_name(file, "RecordingTriggers", &group, H5P_DEFAULT) >= 0 &&
+        group.nlinks == 0);
+  CHECK(H5Oget_info_by_name(file, "RecordingTriggers", &object, H5P_DEFAULT) >= 0 &&
+        object.num_attrs == 0);
+  CHECK(H5Gget_info_by_name(file, "SubgridScheme", &group, H5P_DEFAULT) >= 0 &&
+        group.nlinks == 1);
+  CHECK(H5Lexists(file, "SubgridScheme/NamedColumns", H5P_DEFAULT) > 0);
+  check_string(file, "SubgridScheme", "Cooling Model", "None");
+}
+
+/* Each particle group's counts and its SWIFT alias (a soft link). */
+static void check_group_links(hid_t file, const char *group, const char *alias,
+                              long long count, int fields) {
+  char target[64] = "";
+  H5L_info_t link;
+  CHECK(H5Lget_info(file, alias, &link, H5P_DEFAULT) >= 0 && link.type == H5L_TYPE_SOFT);
+  CHECK(H5Lget_val(file, alias, target, sizeof target, H5P_DEFAULT) >= 0);
+  CHECK(target[0] == '/' && strcmp(target + 1, group) == 0);
+  check_int(file, group, "NumberOfParticles", count);
+  check_int(file, group, "TotalNumberOfParticles", count);
+  check_int(file, group, "NumberOfFields", fields);
 }
 
 static void check_metadata(hid_t file, struct counts c) {
@@ -417,14 +543,16 @@ static void check_metadata(hid_t file, struct counts c) {
       check_double(file, unit_groups[g], units_attribute_name(b),
                    units_base_cgs(&TEST_UNITS, b));
   }
-  check_int(file, "Cosmology", "Cosmological run", 0);
-  check_int(file, "Policy", "cosmological integration", 0);
-  check_int(file, "Policy", "hydro", c.gas > 0);
-  check_int(file, "Policy", "self gravity", c.dm > 0);
+  check_code(file);
+  check_policies(file, c);
+  check_cosmology(file);
+  check_constants(file);
+  check_empty_physics(file);
   check_string(file, "Parameters", "InitialConditions:periodic", "1");
   check_string(file, "Parameters", "Snapshots:basename", "snap");
   check_string(file, "Parameters", "Hydro:CFL_condition", "0.1");
   check_string(file, "Parameters", "TimeIntegration:dt_max", "0.33333333333333331");
+  check_string(file, "UnusedParameters", "Gravity:eta", "0.025");
   /* GravityScheme only with gravity; HydroScheme always (yt needs it). */
   CHECK(H5Lexists(file, "HydroScheme", H5P_DEFAULT) > 0);
   CHECK(H5Lexists(file, "GravityScheme", H5P_DEFAULT) == (c.dm > 0));
@@ -433,15 +561,13 @@ static void check_metadata(hid_t file, struct counts c) {
     check_string(file, "HydroScheme", "Kernel function", "Cubic spline");
     check_double(file, "HydroScheme", "Adiabatic index", 5.0 / 3.0);
     check_double(file, "HydroScheme", "Dimension", 3);
+    check_group_links(file, "PartType0", "GasParticles", c.gas, FIELDS);
   }
   if (c.dm > 0) {
     check_double(file, "GravityScheme", "Opening angle", 0.5);
     check_string(file, "GravityScheme", "MAC", "geometric");
+    check_group_links(file, "PartType1", "DMParticles", c.dm, DM_FIELDS);
   }
-  check_string(file, "Code", "Code", "SWIFT");
-  H5G_info_t info;
-  CHECK(H5Gget_info_by_name(file, "SubgridScheme", &info, H5P_DEFAULT) >= 0 &&
-        info.nlinks == 0);
 }
 
 /* The per-dataset attributes of field f of `group` (as written), whose
@@ -481,9 +607,9 @@ static void check_values(hid_t file, long long n) {
   float *v = malloc(3 * (size_t)n * sizeof *v),
         *scalars = malloc((size_t)n * sizeof *scalars);
   long long *ids = malloc((size_t)n * sizeof *ids);
-  CHECK(read_dataset(file, "PartType0/Coordinates", H5T_NATIVE_DOUBLE, x, n, 3) == 0);
-  CHECK(read_dataset(file, "PartType0/Velocities", H5T_NATIVE_FLOAT, v, n, 3) == 0);
-  CHECK(read_dataset(file, "PartType0/ParticleIDs", H5T_NATIVE_LLONG, ids, n, 1) == 0);
+  CHECK(io_read_dataset(file, "PartType0/Coordinates", H5T_NATIVE_DOUBLE, x, n, 3) == 0);
+  CHECK(io_read_dataset(file, "PartType0/Velocities", H5T_NATIVE_FLOAT, v, n, 3) == 0);
+  CHECK(io_read_dataset(file, "PartType0/ParticleIDs", H5T_NATIVE_LLONG, ids, n, 1) == 0);
   long long wrong = 0;
   for (long long i = 0; i < n; i++) {
     for (int axis = 0; axis < 3; axis++)
@@ -496,7 +622,7 @@ static void check_values(hid_t file, long long n) {
   const char *names[4] = {"PartType0/Masses", "PartType0/SmoothingLengths",
                           "PartType0/InternalEnergies", "PartType0/Densities"};
   for (int k = 0; k < 4; k++) {
-    CHECK(read_dataset(file, names[k], H5T_NATIVE_FLOAT, scalars, n, 1) == 0);
+    CHECK(io_read_dataset(file, names[k], H5T_NATIVE_FLOAT, scalars, n, 1) == 0);
     for (long long i = 0; i < n; i++)
       wrong += scalars[i] != *(const float *)((const char *)&want[i] + offsets[k]);
   }
@@ -512,9 +638,9 @@ static void check_dm_values(hid_t file, long long n) {
   float *v = allocate_or_exit(3 * (size_t)n, sizeof *v),
         *scalars = allocate_or_exit((size_t)n, sizeof *scalars);
   long long *ids = allocate_or_exit((size_t)n, sizeof *ids);
-  CHECK(read_dataset(file, "PartType1/Coordinates", H5T_NATIVE_DOUBLE, x, n, 3) == 0);
-  CHECK(read_dataset(file, "PartType1/Velocities", H5T_NATIVE_FLOAT, v, n, 3) == 0);
-  CHECK(read_dataset(file, "PartType1/ParticleIDs", H5T_NATIVE_LLONG, ids, n, 1) == 0);
+  CHECK(io_read_dataset(file, "PartType1/Coordinates", H5T_NATIVE_DOUBLE, x, n, 3) == 0);
+  CHECK(io_read_dataset(file, "PartType1/Velocities", H5T_NATIVE_FLOAT, v, n, 3) == 0);
+  CHECK(io_read_dataset(file, "PartType1/ParticleIDs", H5T_NATIVE_LLONG, ids, n, 1) == 0);
   long long wrong = 0;
   for (long long i = 0; i < n; i++) {
     for (int axis = 0; axis < 3; axis++)
@@ -527,7 +653,7 @@ static void check_dm_values(hid_t file, long long n) {
   const char *names[3] = {"PartType1/Masses", "PartType1/Softenings",
                           "PartType1/Potentials"};
   for (int k = 0; k < 3; k++) {
-    CHECK(read_dataset(file, names[k], H5T_NATIVE_FLOAT, scalars, n, 1) == 0);
+    CHECK(io_read_dataset(file, names[k], H5T_NATIVE_FLOAT, scalars, n, 1) == 0);
     for (long long i = 0; i < n; i++)
       wrong += scalars[i] != *(const float *)((const char *)&want[i] + offsets[k]);
   }
@@ -575,21 +701,38 @@ static int check_group_forms(hid_t file, const char *group, const struct stored_
 }
 
 static void check_all_forms(hid_t file, struct counts c) {
-  const char *groups[] = {"Header", "Units",      "InternalCodeUnits", "Cosmology",
-                          "Policy", "Parameters", "HydroScheme",       "Code"};
+  const char *groups[] = {"Header",
+                          "Units",
+                          "InternalCodeUnits",
+                          "Cosmology",
+                          "Policy",
+                          "Parameters",
+                          "UnusedParameters",
+                          "HydroScheme",
+                          "Code",
+                          "SubgridScheme",
+                          "PhysicalConstants/CGS",
+                          "PhysicalConstants/InternalUnits",
+                          "PartType0",
+                          "PartType1"};
   int count = 0;
-  for (size_t g = 0; g < sizeof groups / sizeof groups[0]; g++)
-    count += check_forms_of(file, groups[g]);
+  for (size_t g = 0; g < sizeof groups / sizeof groups[0]; g++) {
+    if (H5Lexists(file, groups[g], H5P_DEFAULT) > 0)
+      count += check_forms_of(file, groups[g]);
+  }
   if (c.gas > 0) count += check_group_forms(file, "PartType0", stored, FIELDS);
   if (c.dm > 0)
     count += check_forms_of(file, "GravityScheme") +
              check_group_forms(file, "PartType1", dm_stored, DM_FIELDS);
   CHECK(count > 100);
-  /* The groups above, SubgridScheme, a particle group per type, and
-   * GravityScheme with the dark matter. */
+  /* The 9 groups above that are always there, UnusedParameters,
+   * PhysicalConstants, RecordingTriggers, a particle group and its alias
+   * per type, and GravityScheme with the dark matter; no Cells group
+   * without a grid. */
   H5G_info_t root;
   CHECK(H5Gget_info(file, &root) >= 0 &&
-        root.nlinks == 9 + (hsize_t)(c.gas > 0) + 2 * (hsize_t)(c.dm > 0));
+        root.nlinks == 12 + 2 * (hsize_t)(c.gas > 0) + 3 * (hsize_t)(c.dm > 0));
+  CHECK(H5Lexists(file, "Cells", H5P_DEFAULT) == 0);
 }
 
 static void check_snapshot(const char *path, struct counts c, double time) {
@@ -619,7 +762,7 @@ static void check_snapshot(const char *path, struct counts c, double time) {
 static double snapshot_time(const char *path) {
   double time = NAN;
   hid_t file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (file >= 0) read_numbers(file, "Header", "Time", H5T_NATIVE_DOUBLE, &time, 1);
+  if (file >= 0) io_read_numbers(file, "Header", "Time", H5T_NATIVE_DOUBLE, &time, 1);
   if (file >= 0) H5Fclose(file);
   return time;
 }
@@ -662,7 +805,7 @@ static void test_particle_types(const char *dir) {
     char path[4096];
     struct sph_error e = {""};
     io_join(path, sizeof path, dir, "types.hdf5");
-    CHECK(write_particles(path, cases[k], 0.75, &e) == 0);
+    CHECK(write_particles(path, cases[k], 0.75, NULL, &e) == 0);
     if (e.msg[0]) fprintf(stderr, "unexpected error: %s\n", e.msg);
     check_snapshot(path, cases[k], 0.75);
     CHECK(io_count_entries(dir, 1) == 1);
@@ -699,8 +842,8 @@ static void test_float_coordinates(const char *dir) {
   hid_t file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
   double *x = malloc(3 * PARTICLES * sizeof *x);
   CHECK(has_file_type(file, "PartType0/Coordinates", H5T_IEEE_F64LE));
-  CHECK(read_dataset(file, "PartType0/Coordinates", H5T_NATIVE_DOUBLE, x, PARTICLES, 3) ==
-        0);
+  CHECK(io_read_dataset(file, "PartType0/Coordinates", H5T_NATIVE_DOUBLE, x, PARTICLES,
+                        3) == 0);
   int wrong = 0;
   for (int i = 0; i < 3 * PARTICLES; i++)
     wrong += x[i] != (double)p[i / 3].x_float[i % 3];
@@ -798,6 +941,40 @@ static void test_bad_input(const char *dir) {
   free(p);
 }
 
+/* A header whose new parts are wrong: policy bits SWIFT's list has but
+ * swiftsph cannot set, a time base, an initial mass, a constant, a grid. */
+static void test_bad_description(const char *dir) {
+  struct test_particle *p = make_particles(PARTICLES);
+  struct io_field f[FIELDS];
+  make_fields(p, f);
+  struct snapshot_header h = make_header(0, 0.0);
+  h.policies |= 1u << 10; /* cosmological integration */
+  expect_rejected(dir, &h, f, FIELDS, "unknown policy bits 0x400");
+  h = make_header(0, 0.0);
+  h.time_base = -1.0;
+  expect_rejected(dir, &h, f, FIELDS, "the time base is -1");
+  h = make_header(0, 0.0);
+  h.initial_mass[3] = NAN;
+  expect_rejected(dir, &h, f, FIELDS, "InitialMassTable[3] is nan");
+  h = make_header(0, 0.0);
+  const struct io_constant bad_constant = {"G", INFINITY, {0}};
+  h.constants = &bad_constant;
+  h.constant_count = 1;
+  expect_rejected(dir, &h, f, FIELDS, "physical constant G is inf");
+  struct snapshot_cells grid = GRID;
+  h = make_header(0, 0.0);
+  h.cells = &grid;
+  grid.cdim[2] = 0;
+  expect_rejected(dir, &h, f, FIELDS, "the cell grid has 0 cells along axis 2");
+  grid = GRID;
+  grid.width[0] = -1.0;
+  expect_rejected(dir, &h, f, FIELDS, "the cell width along axis 0 is -1");
+  grid = GRID;
+  grid.cdim[0] = grid.cdim[1] = grid.cdim[2] = 2000;
+  expect_rejected(dir, &h, f, FIELDS, "the cell grid has more than");
+  free(p);
+}
+
 static void test_missing_directory(const char *dir) {
   char path[4096];
   struct sph_error e = {""};
@@ -841,11 +1018,12 @@ static void test_failure_keeps_old_file(const char *dir) {
   remove(path);
 }
 
-/* The demonstration snapshot: both lattices, or only the dark matter. */
+/* The demonstration snapshot: both lattices, or only the dark matter, in
+ * the order of GRID's cells (readers_check.py loads regions of it). */
 static int write_demo(const char *path, int with_gas) {
   struct sph_error e = {""};
   const struct counts c = {with_gas ? PARTICLES : 0, DM_PARTICLES};
-  if (write_particles(path, c, 0.5, &e) == 0) return 0;
+  if (write_particles(path, c, 0.5, &GRID, &e) == 0) return 0;
   fprintf(stderr, "test_snapshot: %s\n", e.msg);
   return 1;
 }
@@ -857,6 +1035,7 @@ int main(int argc, char **argv) {
   io_make_scratch_dir(dir, sizeof dir);
   test_units();
   test_bad_input(dir);
+  test_bad_description(dir);
   test_bad_groups(dir);
   test_missing_directory(dir);
   test_round_trip(dir);

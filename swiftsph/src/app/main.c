@@ -13,10 +13,9 @@
 #include <unistd.h>
 
 #include "app/app.h"
+#include "io/build_info.h"
 #include "kernel/kernel.h"
 #include "scenes/scenes.h"
-
-#define SWIFTSPH_VERSION "0.1.0"
 
 static void usage(FILE *out) {
   fprintf(out,
@@ -109,8 +108,8 @@ static int parse_args(int argc, char **argv, struct app_options *o) {
         break;
       case 'h': print_help(); return 1;
       case OPT_VERSION:
-        printf("swiftsph %s (libquicksched %s)\n", SWIFTSPH_VERSION,
-               qsched_version());
+        printf("swiftsph %s (git %s, libquicksched %s)\n", build_info()->version,
+               build_info()->git_revision, qsched_version());
         return 1;
       default: return -1; /* getopt printed the problem */
     }

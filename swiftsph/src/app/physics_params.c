@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "app/app.h"
+#include "io/physical_constants.h"
 
 void app_read_units(const struct params *p, struct unit_system *u) {
   u->mass_cgs = params_double(p, "InternalUnitSystem:UnitMass_in_cgs");
@@ -20,7 +21,7 @@ void app_read_units(const struct params *p, struct unit_system *u) {
  * mu = 4 / (1 + 3 X). */
 static double energy_floor(const struct params *p, const struct unit_system *u,
                            double gamma) {
-  const double k_B = 1.380649e-16, m_H = 1.6735575e-24; /* cgs */
+  const double k_B = CONST_BOLTZMANN_K_CGS, m_H = CONST_HYDROGEN_MASS_CGS;
   double T = params_double(p, "SPH:minimal_temperature");
   double X = params_double(p, "SPH:H_mass_fraction");
   double mu = 4.0 / (1.0 + 3.0 * X);
@@ -72,10 +73,9 @@ int app_hydro_props(const struct params *p, const struct unit_system *u,
 /* Newton's constant in the internal units: PhysicalConstants:G when given
  * (> 0), else the CODATA 2018 value converted from cgs. */
 static double newton_constant(const struct params *p, const struct unit_system *u) {
-  const double G_cgs = 6.67430e-8; /* cm^3 g^-1 s^-2 */
   double G = params_double(p, "PhysicalConstants:G");
   if (G > 0) return G;
-  return G_cgs * u->mass_cgs * u->time_cgs * u->time_cgs /
+  return CONST_NEWTON_G_CGS * u->mass_cgs * u->time_cgs * u->time_cgs /
          (u->length_cgs * u->length_cgs * u->length_cgs);
 }
 

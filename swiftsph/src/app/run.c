@@ -187,8 +187,7 @@ static int outputs_from_params(const struct app_options *o, struct app_run *run,
   out->snapshot_delta = params_double(p, "Snapshots:delta_time");
   out->statistics_delta = params_double(p, "Statistics:delta_time");
   out->task_dump_every = o->task_dumps;
-  if (make_dir(run->snapshot_dir, e)) return -1;
-  return params_write_used(p, "used_parameters.yml", e);
+  return make_dir(run->snapshot_dir, e);
 }
 
 static int time_from_params(struct app_run *run, struct sph_error *e) {
@@ -296,7 +295,16 @@ int app_setup(const struct app_options *o, struct app_run *run,
   en->write_snapshot = app_write_snapshot;
   if (engine_init(en, e)) return -1;
   en->wall_start = outputs_wall_clock();
-  return outputs_open(en, e);
+  return outputs_open(en, &run->units, e);
+}
+
+/* What the run read and what it was given but never read, written when
+ * SWIFT writes them: after the first step and its outputs (the setup has
+ * read every parameter but Snapshots:accelerations, which each snapshot
+ * reads; the first is usually due at step 0). */
+static int write_parameter_files(const struct params *p, struct sph_error *e) {
+  if (params_write_used(p, "used_parameters.yml", e)) return -1;
+  return params_write_unused(p, "unused_parameters.yml", e);
 }
 
 int app_run_steps(const struct app_options *o, struct app_run *run,
@@ -311,6 +319,8 @@ int app_run_steps(const struct app_options *o, struct app_run *run,
   int rc;
   do {
     rc = engine_step(en, e);
+    if (rc >= 0 && en->step == 1 && write_parameter_files(run->params, e))
+      return -1;
   } while (rc == 1 && (o->max_steps < 0 || en->step < o->max_steps));
   if (rc < 0) return -1;
   /* the state at time_end is always saved */

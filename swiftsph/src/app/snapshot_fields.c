@@ -4,7 +4,10 @@
  * dark matter (the gparts of type GPART_DARK_MATTER, written when there are
  * any), with SWIFT's dataset names, descriptions and unit exponents (mass,
  * length, time, current, temperature, and the power of the scale factor),
- * plus the HydroScheme, GravityScheme and Parameters groups.
+ * plus what the metadata groups say about the run: HydroScheme,
+ * GravityScheme, the Policy flags, Parameters, the physical constants and
+ * the top-level cell grid the particles are stored in the order of.  After
+ * each snapshot the series' XDMF file (<basename>.xmf) is rewritten.
  *
  * Gas values that struct part holds are read in place with its stride.
  * What is derived (entropies) or lives in the gas particle's gpart
@@ -24,7 +27,9 @@
 
 #include "app/app.h"
 #include "gravity/gpart.h"
+#include "io/physical_constants.h"
 #include "io/snapshot.h"
+#include "io/xdmf.h"
 
 /* What PartType0 writes that struct part does not hold as written. */
 struct gas_row {
@@ -87,30 +92,48 @@ static void add_field(struct field_list *l, const char *name, const char *descri
 }
 
 /* Everything gathered for one snapshot, freed together. */
+/* Parameters as attributes: names from the table, values copied. */
+struct parameter_list {
+  struct io_attribute *items;
+  char (*text)[256];
+  int count, capacity;
+};
+
+static int parameter_list_alloc(struct parameter_list *l, int capacity) {
+  l->capacity = capacity;
+  l->items = calloc((size_t)capacity, sizeof *l->items);
+  l->text = calloc((size_t)capacity, sizeof *l->text);
+  return l->items && l->text ? 0 : -1;
+}
+
+static void parameter_list_free(struct parameter_list *l) {
+  free(l->items);
+  free(l->text);
+}
+
 struct snapshot_data {
   struct gas_row *gas;
   struct dark_matter_row *dark_matter;
   size_t nr_dark_matter;
-  struct io_attribute *parameters;
-  char (*parameter_text)[256];
-  int parameter_count, parameter_capacity;
+  struct parameter_list parameters, unused;
+  double initial_mass[SNAPSHOT_PARTICLE_TYPES];
 };
 
 static void free_snapshot_data(struct snapshot_data *d) {
   free(d->gas);
   free(d->dark_matter);
-  free(d->parameters);
-  free(d->parameter_text);
+  parameter_list_free(&d->parameters);
+  parameter_list_free(&d->unused);
 }
 
 /* ---- Gathering ------------------------------------------------------------- */
 
 static void collect_parameter(void *ctx, const char *name, const char *value) {
-  struct snapshot_data *d = ctx;
-  if (d->parameter_count == d->parameter_capacity) return;
-  char *text = d->parameter_text[d->parameter_count];
-  snprintf(text, sizeof d->parameter_text[0], "%s", value);
-  d->parameters[d->parameter_count++] = (struct io_attribute){name, text, 0};
+  struct parameter_list *l = ctx;
+  if (l->count == l->capacity) return;
+  char *text = l->text[l->count];
+  snprintf(text, sizeof l->text[0], "%s", value);
+  l->items[l->count++] = (struct io_attribute){name, text, 0};
 }
 
 /* The gpart linked to gas particle i, or NULL (with err set) when the link
@@ -181,23 +204,38 @@ static void fill_dark_matter_rows(const struct engine *e, integertime_t ti,
   }
 }
 
+/* Each type's mean particle mass.  swiftsph never changes a particle's
+ * mass, so the mean now is the mean at the start (InitialMassTable). */
+static void mean_masses(const struct engine *e, struct snapshot_data *d) {
+  double gas = 0.0, dark_matter = 0.0;
+  for (size_t i = 0; i < e->space.nr_parts; i++)
+    gas += e->space.parts[i].mass;
+  for (size_t j = 0; j < d->nr_dark_matter; j++)
+    dark_matter += d->dark_matter[j].mass;
+  if (e->space.nr_parts) d->initial_mass[0] = gas / (double)e->space.nr_parts;
+  if (d->nr_dark_matter) d->initial_mass[1] = dark_matter / (double)d->nr_dark_matter;
+}
+
 static int gather(const struct engine *e, const struct params *params,
                   integertime_t ti, struct snapshot_data *d, struct sph_error *err) {
   const size_t nr_parts = e->space.nr_parts;
   d->nr_dark_matter = count_dark_matter(&e->space);
-  app_parameter_table(&d->parameter_capacity);
+  int nr_parameters;
+  app_parameter_table(&nr_parameters);
   d->gas = malloc((nr_parts ? nr_parts : 1) * sizeof *d->gas);
   d->dark_matter =
       malloc((d->nr_dark_matter ? d->nr_dark_matter : 1) * sizeof *d->dark_matter);
-  d->parameters = calloc((size_t)d->parameter_capacity, sizeof *d->parameters);
-  d->parameter_text = calloc((size_t)d->parameter_capacity, sizeof *d->parameter_text);
-  if (!d->gas || !d->dark_matter || !d->parameters || !d->parameter_text)
+  if (!d->gas || !d->dark_matter ||
+      parameter_list_alloc(&d->parameters, nr_parameters) < 0 ||
+      parameter_list_alloc(&d->unused, nr_parameters) < 0)
     return sph_fail(err,
                     "snapshot: out of memory for %zu gas and %zu dark-matter particles",
                     nr_parts, d->nr_dark_matter);
   if (fill_gas_rows(e, d->gas, err) < 0) return -1;
   fill_dark_matter_rows(e, ti, d->dark_matter);
-  params_foreach(params, collect_parameter, d);
+  mean_masses(e, d);
+  params_foreach(params, collect_parameter, &d->parameters);
+  params_foreach_unused(params, collect_parameter, &d->unused);
   return 0;
 }
 
@@ -266,7 +304,7 @@ static void dark_matter_fields(const struct dark_matter_row *rows, int with_acce
 
 /* ---- The scheme groups ----------------------------------------------------- */
 
-enum { MAX_SCHEME_ATTRIBUTES = 24 };
+enum { MAX_SCHEME_ATTRIBUTES = 40 }; /* HydroScheme has 34 */
 
 struct attribute_list {
   struct io_attribute items[MAX_SCHEME_ATTRIBUTES];
@@ -281,18 +319,26 @@ static void add_number(struct attribute_list *l, const char *name, double number
   l->items[l->count++] = (struct io_attribute){name, NULL, number};
 }
 
-static void hydro_scheme(const struct hydro_props *hp, struct attribute_list *l) {
-  add_text(l, "Scheme",
-           hp->formulation == FORMULATION_PRESSURE_ENERGY
-               ? "Pressure-Energy SPH with grad-h (Hopkins 2013)"
-               : "Density-Energy SPH with grad-h (Price 2012)");
+/* The kernel and the smoothing-length solve (hydro/ghost.c).  The solve
+ * stops at a relative change of h below h_tolerance: the neighbour number
+ * (~ h^3) is then within (1 + tolerance)^3 - 1 of its target, SWIFT's
+ * "Kernel delta N_ngb". */
+static void hydro_kernel(const struct hydro_props *hp, struct attribute_list *l) {
+  const double target = kernel_neighbour_number(&hp->kernel, hp->eta);
+  const double tolerance = hp->h_tolerance;
   add_text(l, "Kernel function", hp->kernel.name);
-  add_number(l, "Kernel target N_ngb", kernel_neighbour_number(&hp->kernel, hp->eta));
+  add_number(l, "Kernel target N_ngb", target);
+  add_number(l, "Kernel delta N_ngb", (pow(1.0 + tolerance, 3) - 1.0) * target);
   add_number(l, "Kernel eta", hp->eta);
   add_number(l, "Kernel gamma", hp->kernel.gamma);
+  add_text(l, "Neighbour number definition", "unweighted");
   add_number(l, "Smoothing length tolerance", hp->h_tolerance);
-  add_number(l, "Adiabatic index", hp->gamma);
-  add_number(l, "CFL parameter", hp->cfl);
+  add_number(l, "Maximal smoothing length [internal units]", hp->h_max);
+  add_number(l, "Minimal smoothing length [internal units]", hp->h_min);
+  add_number(l, "Max ghost iterations", hp->max_ghost_iterations);
+}
+
+static void hydro_viscosity(const struct hydro_props *hp, struct attribute_list *l) {
   add_text(l, "Viscosity Model",
            hp->viscosity_switch == VISCOSITY_CONSTANT
                ? "constant alpha with Balsara switch"
@@ -303,9 +349,52 @@ static void hydro_scheme(const struct hydro_props *hp, struct attribute_list *l)
   add_number(l, "Viscosity decay length [internal units]", hp->viscosity_length);
   add_number(l, "Beta viscosity", hp->beta_visc);
   add_number(l, "Viscosity reconstruction", hp->viscosity_reconstruction);
-  add_number(l, "Alpha diffusion", hp->alpha_diffusion);
-  add_number(l, "Minimal internal energy", hp->u_min);
+}
+
+/* The conduction coefficient is a constant (no switch): its range is the
+ * one value and its growth rate, SWIFT's "Diffusion beta", 0. */
+static void hydro_diffusion(const struct hydro_props *hp, struct attribute_list *l) {
+  add_text(l, "Thermal Conductivity Model",
+           hp->alpha_diffusion > 0 ? "Price (2008) with a constant alpha"
+                                   : "No thermal conductivity");
+  add_number(l, "Diffusion alpha", hp->alpha_diffusion);
+  add_number(l, "Diffusion alpha (min)", hp->alpha_diffusion);
+  add_number(l, "Diffusion alpha (max)", hp->alpha_diffusion);
+  add_number(l, "Diffusion beta", 0.0);
+}
+
+/* The gas and its floor: SPH:minimal_temperature (K) in the internal
+ * temperature unit, and the energy floor it sets (app_hydro_props). */
+static void hydro_gas(const struct hydro_props *hp, const struct app_run *run,
+                      struct attribute_list *l) {
+  add_text(l, "Equation of state", "Ideal gas");
+  add_number(l, "Adiabatic index", hp->gamma);
+  add_number(l, "Minimal temperature",
+             params_double(run->params, "SPH:minimal_temperature") /
+                 run->units.temperature_cgs);
+  add_number(l, "Minimal energy per unit mass [internal units]", hp->u_min);
+  add_number(l, "Hydrogen mass fraction",
+             params_double(run->params, "SPH:H_mass_fraction"));
+  add_text(l, "Pressure floor", "none");
+}
+
+static void hydro_scheme(const struct hydro_props *hp, const struct app_run *run,
+                         struct attribute_list *l) {
+  add_text(l, "Scheme",
+           hp->formulation == FORMULATION_PRESSURE_ENERGY
+               ? "Pressure-Energy SPH with grad-h (Hopkins 2013)"
+               : "Density-Energy SPH with grad-h (Price 2012)");
   add_number(l, "Dimension", 3);
+  hydro_kernel(hp, l);
+  hydro_gas(hp, run, l);
+  add_number(l, "CFL parameter", hp->cfl);
+  if (hp->limiter)
+    add_number(l, "Maximal time-bin difference between neighbours",
+               hp->limiter_max_bin_difference);
+  hydro_viscosity(hp, l);
+  hydro_diffusion(hp, l);
+  add_text(l, "MHD Flavour", "No MHD");
+  add_text(l, "MHD Scheme", "No MHD scheme");
 }
 
 /* SWIFT's names where SWIFT writes the quantity. */
@@ -352,6 +441,53 @@ static void gas_ic_fields(const struct engine *e, const struct gas_row *rows,
             NUMBER);
 }
 
+/* ---- The run's description -------------------------------------------------- */
+
+/* SWIFT's engine policies that describe swiftsph's run: libquicksched's
+ * threads steal work; with gravity every step remakes the multipoles from
+ * the particles (module_gravity.c). */
+static unsigned run_policies(const struct engine *e) {
+  unsigned policies = SNAPSHOT_POLICY_STEAL;
+  if (e->with_hydro) policies |= SNAPSHOT_POLICY_HYDRO;
+  if (e->with_hydro && e->hydro.limiter) policies |= SNAPSHOT_POLICY_TIME_STEP_LIMITER;
+  if (e->with_gravity)
+    policies |= SNAPSHOT_POLICY_SELF_GRAVITY | SNAPSHOT_POLICY_RECONSTRUCT_MULTIPOLES;
+  return policies;
+}
+
+enum { CONSTANTS = 6 };
+
+/* The constants swiftsph knows (io/physical_constants.h), under SWIFT's
+ * names where SWIFT has them; G is the run's (PhysicalConstants:G or
+ * CODATA's in the run's units) when it has gravity. */
+static void physical_constants(const struct engine *e, const struct unit_system *u,
+                               struct io_constant c[CONSTANTS]) {
+  const float g_exponents[UNIT_BASE_COUNT] = {-1, 3, -2, 0, 0};
+  const double G = e->with_gravity ? e->grav.G * units_cgs_factor(u, g_exponents)
+                                   : CONST_NEWTON_G_CGS;
+  const struct io_constant list[CONSTANTS] = {
+      {"newton_G", G, {-1, 3, -2, 0, 0}},
+      {"boltzmann_k", CONST_BOLTZMANN_K_CGS, {1, 2, -2, 0, -1}},
+      {"hydrogen_mass", CONST_HYDROGEN_MASS_CGS, {1, 0, 0, 0, 0}},
+      {"year", CONST_YEAR_CGS, {0, 0, 1, 0, 0}},
+      {"solar_mass", CONST_SOLAR_MASS_CGS, {1, 0, 0, 0, 0}},
+      {"parsec", CONST_PARSEC_CGS, {0, 1, 0, 0, 0}},
+  };
+  memcpy(c, list, sizeof list);
+}
+
+/* The top-level grid of the last rebuild (none before the first: IC
+ * files are written before the cells exist). */
+static int top_grid(const struct space *s, struct snapshot_cells *grid) {
+  if (s->nr_top <= 0) return 0;
+  for (int d = 0; d < 3; d++) {
+    grid->cdim[d] = s->cdim[d];
+    grid->origin[d] = s->origin[d];
+    grid->width[d] = s->dim[d] / s->cdim[d];
+  }
+  return 1;
+}
+
 /* Writes a snapshot (ics 0) or an IC file (ics 1) of e at `time` to path. */
 static int write_particles(struct engine *e, const char *path, double time, int ics,
                            struct sph_error *err) {
@@ -381,34 +517,79 @@ static int write_particles(struct engine *e, const char *path, double time, int 
         1, (long long)d.nr_dark_matter, dark_matter.items, dark_matter.count};
   }
   struct attribute_list hydro = {.count = 0}, gravity = {.count = 0};
-  if (e->with_hydro) hydro_scheme(&e->hydro, &hydro);
+  if (e->with_hydro) hydro_scheme(&e->hydro, run, &hydro);
   if (e->with_gravity) gravity_scheme(&e->grav, &gravity);
+  struct io_constant constants[CONSTANTS];
+  physical_constants(e, &run->units, constants);
+  struct snapshot_cells grid;
   struct snapshot_header h = {
       .time = time,
+      .time_base = e->tl.time_base,
       .periodic = e->space.periodic,
       .units = &run->units,
-      .hydro = e->with_hydro,
-      .self_gravity = e->with_gravity,
+      .policies = run_policies(e),
+      .cells = !ics && top_grid(&e->space, &grid) ? &grid : NULL,
       .hydro_scheme = hydro.items,
       .hydro_scheme_count = hydro.count,
       .gravity_scheme = gravity.items,
       .gravity_scheme_count = gravity.count,
-      .parameters = d.parameters,
-      .parameter_count = d.parameter_count,
+      .parameters = d.parameters.items,
+      .parameter_count = d.parameters.count,
+      .unused_parameters = d.unused.items,
+      .unused_parameter_count = d.unused.count,
+      .constants = constants,
+      .constant_count = CONSTANTS,
       .run_name = run->run_name,
   };
   memcpy(h.box, e->space.dim, sizeof h.box);
+  memcpy(h.initial_mass, d.initial_mass, sizeof h.initial_mass);
   const int rc = snapshot_write(path, &h, groups, group_count, err);
   if (rc == 0) printf("[swiftsph] wrote %s at t=%g\n", path, time);
   free_snapshot_data(&d);
   return rc;
 }
 
+enum { NAME = sizeof((struct engine_outputs){0}.basename) + 16 };
+
+/* <basename>_NNNN.hdf5, the name of snapshot `index` in the snapshot
+ * directory; with `bare`, without the directories Snapshots:basename may
+ * have. */
+static void snapshot_name(const struct engine *e, int index, int bare, char *name,
+                          size_t size) {
+  const char *basename = e->out.basename, *slash = strrchr(basename, '/');
+  snprintf(name, size, "%s_%04d.hdf5", bare && slash ? slash + 1 : basename, index);
+}
+
+/* <basename>.xmf beside the snapshots, describing snapshots 0 .. last by
+ * their bare names. */
+static int write_series(struct engine *e, int last, struct sph_error *err) {
+  const struct app_run *run = e->run_info;
+  char (*names)[NAME] = malloc((size_t)(last + 1) * sizeof *names);
+  const char **list = malloc((size_t)(last + 1) * sizeof *list);
+  int rc = -1;
+  if (!names || !list) {
+    sph_fail(err, "out of memory for the names of %d snapshots", last + 1);
+  } else {
+    for (int i = 0; i <= last; i++) {
+      snapshot_name(e, i, 1, names[i], NAME);
+      list[i] = names[i];
+    }
+    char path[sizeof run->snapshot_dir + NAME];
+    snprintf(path, sizeof path, "%s/%s.xmf", run->snapshot_dir, e->out.basename);
+    rc = xdmf_write_series(path, list, last + 1, err);
+  }
+  free(list);
+  free(names);
+  return rc;
+}
+
 int app_write_snapshot(struct engine *e, int index, double time, struct sph_error *err) {
   const struct app_run *run = e->run_info;
-  char path[1200];
-  snprintf(path, sizeof path, "%s/%s_%04d.hdf5", run->snapshot_dir, e->out.basename, index);
-  return write_particles(e, path, time, 0, err);
+  char name[NAME], path[sizeof run->snapshot_dir + NAME];
+  snapshot_name(e, index, 0, name, sizeof name);
+  snprintf(path, sizeof path, "%s/%s", run->snapshot_dir, name);
+  if (write_particles(e, path, time, 0, err) < 0) return -1;
+  return write_series(e, index, err);
 }
 
 int app_write_ics(struct engine *e, const char *path, struct sph_error *err) {

@@ -35,6 +35,7 @@ static int rebuild(struct engine *e, struct sph_error *err) {
     if (particle_cache_reserve(&e->caches[t], largest))
       return sph_fail(err, "out of memory for the particle caches");
   e->cells_stale = 0;
+  e->step_props |= STEP_PROP_REBUILD;
   return 0;
 }
 
@@ -67,6 +68,7 @@ int engine_init(struct engine *e, struct sph_error *err) {
   }
   e->ti_current = 0;
   e->step = 0;
+  e->step_props = 0;
   e->last_snapshot_time = -HUGE_VAL;
   e->sched = qsched_create(e->nr_threads, QSCHED_FLAG_TIMERS);
   e->caches = calloc(e->nr_threads, sizeof *e->caches);
@@ -97,11 +99,13 @@ int engine_step(struct engine *e, struct sph_error *err) {
   atomic_store(&e->dt_too_small, 0);
   e->ghost = (struct ghost_stats){0, 0, 0};
 
+  double t_run = outputs_wall_clock();
   int rc = qsched_run(e->sched, e->nr_threads, runner_run_task, e);
   if (rc != QSCHED_OK)
     return sph_fail(err, "step %lld: scheduler error: %s", e->step,
                     qsched_strerror(rc));
-  double wall_ms = 1e3 * (outputs_wall_clock() - t0);
+  double t_done = outputs_wall_clock();
+  const struct step_timing timing = {1e3 * (t_done - t0), 1e3 * (t_done - t_run)};
   step_graph_record_costs(e);
   if (modules_after_run(e, err)) return -1;
   if (atomic_load(&e->dt_too_small))
@@ -114,7 +118,7 @@ int engine_step(struct engine *e, struct sph_error *err) {
   int rebuilt_next = space_needs_rebuild(&e->space) || e->ghost.capped > 0;
   e->cells_stale = rebuilt_next;
   integertime_t next = next_time(e);
-  if (outputs_after_step(e, next, wall_ms, err)) return -1;
+  if (outputs_after_step(e, next, &timing, err)) return -1;
   e->step++;
   if (e->ti_current >= TIMELINE_MAX) return 0;
   e->ti_current = next < TIMELINE_MAX ? next : TIMELINE_MAX;

@@ -28,6 +28,7 @@ struct engine_outputs {
   int task_dump_every;      /* -y: dump every N steps (0: never) */
   char dir[512];            /* where text outputs go */
   double last_progress;     /* wall seconds of the last progress line */
+  double last_step_time;    /* the previous step's time (timesteps.txt) */
 };
 
 struct engine {
@@ -48,6 +49,7 @@ struct engine {
   integertime_t ti_current;
   long long step;
   int cells_stale;          /* rebuild the cells before the next step */
+  unsigned step_props;      /* this step's STEP_PROP_* bits (outputs.h) */
 
   /* Filled by tasks during a step (atomics: several threads add). */
   atomic_llong updates;     /* gas particles updated */

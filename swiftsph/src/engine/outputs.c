@@ -1,21 +1,29 @@
 /* outputs.c - the text outputs of a run and the output schedule.
  *
- * The per-step line follows SWIFT's (step, time, scale factor, redshift,
- * time step, min/max active time bin, updates, wall-clock ms) so that tools
- * reading SWIFT's timesteps.txt read ours; statistics.txt has one line per
- * Statistics:delta_time with the conserved totals (with gravity at the time
- * of the step it falls into, as SWIFT writes it). */
-#define _POSIX_C_SOURCE 200809L /* clock_gettime */
+ * timesteps.txt (and stdout) get a line per step in the layout of SWIFT's
+ * timesteps.txt, so that tools reading SWIFT's read ours: step, time, scale
+ * factor, redshift, the time step that led to this step, the active time
+ * bins, the updates of gas, gravity, star, sink and black-hole particles,
+ * the wall-clock time, SWIFT's step-property bits and the dead time.  The
+ * line is written after the outputs due in the step, so that its Props say
+ * whether statistics or a snapshot were written.  statistics.txt
+ * (statistics.c) has a line per Statistics:delta_time with the conserved
+ * totals (with gravity at the time of the step it falls into, as SWIFT
+ * writes it). */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime, gethostname */
 #include "engine/outputs.h"
 #include "engine/physics_module.h"
+#include "engine/statistics.h"
 #include "engine/task_types.h"
+#include "hydro/hydro.h"
+#include "io/build_info.h"
 
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
-
+#include <unistd.h>
 
 double outputs_wall_clock(void) {
   struct timespec ts;
@@ -32,22 +40,47 @@ static FILE *open_in(const struct engine *e, const char *name,
   return f;
 }
 
-static const char step_header[] =
-    "# %6s %14s %12s %12s %14s %9s %9s %12s %12s %12s %21s %6s\n";
+/* The run's description above the columns, as SWIFT's file has one. */
+static void write_run_description(FILE *f, const struct engine *e) {
+  char host[256] = {0}; /* the last byte stays 0 if the name is truncated */
+  if (gethostname(host, sizeof host - 1) != 0) snprintf(host, sizeof host, "unknown");
+  const struct build_info *b = build_info();
+  fprintf(f, "# Host: %s\n# Branch: %s\n# Revision: %s\n"
+             "# Compiler: %s, Version: %s\n"
+             "# Code: swiftsph %s (libquicksched %s)\n"
+             "# Number of threads: %d\n# Number of MPI ranks: 1\n",
+          host, b->git_branch, b->git_revision, b->compiler_name,
+          b->compiler_version, b->version, qsched_version(), e->nr_threads);
+  if (e->with_hydro)
+    fprintf(f, "# Hydrodynamic scheme: %s\n# Hydrodynamic kernel: %s\n"
+               "# No. of neighbours: %.2f\n# Eta: %f\n",
+            hydro_scheme_name(&e->hydro), e->hydro.kernel.name,
+            kernel_neighbour_number(&e->hydro.kernel, e->hydro.eta),
+            e->hydro.eta);
+  fprintf(f, "# Config: %s\n# CFLAGS: %s\n", b->configuration, b->cflags);
+  fprintf(f, "# Step Properties: Rebuild=%d, Statistics=%d, Snapshot=%d "
+             "(SWIFT's bits; swiftsph sets no others)\n",
+          STEP_PROP_REBUILD, STEP_PROP_STATISTICS, STEP_PROP_SNAPSHOT);
+}
 
-int outputs_open(struct engine *e, struct sph_error *err) {
+static void write_timesteps_header(FILE *f, const struct engine *e) {
+  write_run_description(f, e);
+  fprintf(f, "# %6s %14s %12s %12s %14s %9s %12s %12s %12s %12s %12s %21s "
+             "%6s %17s\n",
+          "Step", "Time", "Scale-factor", "Redshift", "Time-step", "Time-bins",
+          "Updates", "g-Updates", "s-Updates", "Sink-Updates", "b-Updates",
+          "Wall-clock time [ms]", "Props", "Dead time [ms]");
+}
+
+int outputs_open(struct engine *e, const struct unit_system *units,
+                 struct sph_error *err) {
   e->timesteps = open_in(e, "timesteps.txt", err);
   if (!e->timesteps) return -1;
-  fprintf(e->timesteps, step_header, "Step", "Time", "Scale-factor",
-          "Redshift", "Time-step", "Time-bins", "", "Updates", "g-Updates",
-          "s-Updates", "Wall-clock time [ms]", "Props");
+  write_timesteps_header(e->timesteps, e);
+  fflush(e->timesteps);
   e->statistics = open_in(e, "statistics.txt", err);
   if (!e->statistics) return -1;
-  fprintf(e->statistics,
-          "# (0) Step\n# (1) Time\n# (2) a\n# (3) z\n# (4) Mass\n"
-          "# (5) Kin. Energy\n# (6) Int. Energy\n# (7) Pot. energy\n"
-          "# (8) Total energy\n# (9) Gas Entropy\n# (10-12) CoM x, y, z\n"
-          "# (13-15) Mom. x, y, z\n# (16-18) Ang. mom. x, y, z\n");
+  statistics_write_header(e->statistics, units, e->hydro.gamma);
   return 0;
 }
 
@@ -57,79 +90,46 @@ void outputs_close(struct engine *e) {
   e->timesteps = e->statistics = NULL;
 }
 
-static void add_motion(struct conserved *c, double m, const double x[3],
-                       const double v[3]) {
-  c->mass += m;
-  c->kinetic += 0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-  for (int k = 0; k < 3; k++) {
-    c->com[k] += m * x[k];
-    c->momentum[k] += m * v[k];
-  }
-  c->angular_momentum[0] += m * (x[1] * v[2] - x[2] * v[1]);
-  c->angular_momentum[1] += m * (x[2] * v[0] - x[0] * v[2]);
-  c->angular_momentum[2] += m * (x[0] * v[1] - x[1] * v[0]);
-}
-
-/* Dark matter's velocity at the time its top cell was drifted to: v_full
- * is at the kick time, half a step away. */
-static void add_dark_matter(const struct engine *e, const struct cell *T,
-                            struct conserved *c) {
-  for (int i = 0; i < T->grav.count; i++) {
-    const struct gpart *g = &T->grav.parts[i];
-    c->potential += 0.5 * g->mass * g->potential;
-    if (g->type != GPART_DARK_MATTER) continue;
-    const double dt = (double)(T->ti_drift - g->ti_kick) * e->tl.time_base;
-    double v[3];
-    for (int k = 0; k < 3; k++) v[k] = g->v_full[k] + g->a_grav[k] * dt;
-    add_motion(c, g->mass, g->x, v);
-  }
-}
-
-void outputs_conserved(const struct engine *e, struct conserved *c) {
-  memset(c, 0, sizeof *c);
-  const struct space *s = &e->space;
-  const double gm1 = e->hydro.gamma - 1;
-  for (size_t i = 0; i < s->nr_parts; i++) {
-    const struct part *p = &s->parts[i];
-    const double v[3] = {p->v[0], p->v[1], p->v[2]};
-    add_motion(c, p->mass, p->x, v);
-    c->internal += p->mass * p->u;
-    if (p->rho > 0) c->entropy += p->mass * gm1 * p->u / pow(p->rho, gm1);
-  }
-  for (int t = 0; t < s->nr_top; t++) add_dark_matter(e, &s->top[t], c);
-  if (c->mass > 0)
-    for (int k = 0; k < 3; k++) c->com[k] /= c->mass;
-}
-
 static void write_statistics(struct engine *e, double time) {
   struct conserved c;
-  outputs_conserved(e, &c);
-  fprintf(e->statistics,
-          "%8lld %14.7e %12.7f %12.7f %14.7e %14.7e %14.7e %14.7e %14.7e "
-          "%14.7e %14.7e %14.7e %14.7e %14.7e %14.7e %14.7e %14.7e %14.7e "
-          "%14.7e\n",
-          e->step, time, 1.0, 0.0, c.mass, c.kinetic, c.internal, c.potential,
-          c.kinetic + c.internal + c.potential, c.entropy, c.com[0], c.com[1], c.com[2],
-          c.momentum[0], c.momentum[1], c.momentum[2], c.angular_momentum[0],
-          c.angular_momentum[1], c.angular_momentum[2]);
-  fflush(e->statistics);
+  statistics_conserved(e, &c);
+  statistics_write_line(e->statistics, e->step, time, &c);
+  e->step_props |= STEP_PROP_STATISTICS;
 }
 
-static void step_line(struct engine *e, integertime_t next, double wall_ms) {
+/* The threads' mean idle time in the step's run of the task graph, as
+ * SWIFT's dead time: the run's wall time less the tasks' summed times
+ * shared over the threads. */
+static double dead_time_ms(const struct engine *e, double run_ms) {
+  double busy_ns = 0;
+  const int n = qsched_nr_tasks(e->sched);
+  for (int t = 0; t < n; t++) {
+    int64_t start, end;
+    int thread;
+    if (qsched_task_timing(e->sched, t, &start, &end, &thread) == QSCHED_OK &&
+        thread >= 0)
+      busy_ns += (double)(end - start);
+  }
+  return fmax(0.0, run_ms - 1e-6 * busy_ns / e->nr_threads);
+}
+
+static void step_line(struct engine *e, double wall_ms, double dead_ms) {
   int lo = atomic_load(&e->bin_min), hi = atomic_load(&e->bin_max);
   if (lo > hi) lo = hi = 0; /* nothing was updated */
   double t = timeline_time(&e->tl, e->ti_current);
-  double dt = e->ti_current < TIMELINE_MAX
-                  ? (double)(next - e->ti_current) * e->tl.time_base
-                  : 0.0; /* the last step: nothing follows */
+  double dt = e->step > 0 ? t - e->out.last_step_time : 0.0;
+  e->out.last_step_time = t;
   long long updates = atomic_load(&e->updates);
-  const char *fmt = "  %6lld %14e %12.7f %12.7f %14e %4d %4d %12lld %12lld %12d %21.3f %6d\n";
   long long g_updates = atomic_load(&e->g_updates);
-  printf(fmt, e->step, t, 1.0, 0.0, dt, lo, hi, updates, g_updates, 0, wall_ms,
-         e->cells_stale);
+  const char *fmt = "  %6lld %14e %12.7f %12.7f %14e %4d %4d %12lld %12lld "
+                    "%12lld %12lld %12lld %21.3f %6u %17.3f\n";
+  /* no stars, sinks or black holes: their updates are 0 */
+  printf(fmt, e->step, t, 1.0, 0.0, dt, lo, hi, updates, g_updates, 0LL, 0LL,
+         0LL, wall_ms, e->step_props, dead_ms);
   fprintf(e->timesteps, fmt, e->step, t, 1.0, 0.0, dt, lo, hi, updates,
-          g_updates, 0, wall_ms, e->cells_stale);
+          g_updates, 0LL, 0LL, 0LL, wall_ms, e->step_props, dead_ms);
   fflush(e->timesteps);
+  e->step_props = 0;
 }
 
 static void progress(struct engine *e, double t) {
@@ -176,13 +176,10 @@ static double scheduled(double first, double delta, int index) {
   return index == 0 ? first : INFINITY;
 }
 
-int outputs_after_step(struct engine *e, integertime_t next, double wall_ms,
-                       struct sph_error *err) {
-  step_line(e, next, wall_ms);
-  if (e->out.task_dump_every > 0 && e->step % e->out.task_dump_every == 0 &&
-      task_dump(e, err))
-    return -1;
-  /* due in [now, next), or at the very end */
+/* Every statistics line and snapshot due in [now, next), or at the very
+ * end, each after predicting the particles to its time. */
+static int write_due_outputs(struct engine *e, integertime_t next,
+                             struct sph_error *err) {
   double t_next = next <= TIMELINE_MAX ? timeline_time(&e->tl, next) : INFINITY;
   if (e->ti_current >= TIMELINE_MAX) t_next = INFINITY;
   double t_end = e->tl.time_end;
@@ -192,7 +189,7 @@ int outputs_after_step(struct engine *e, integertime_t next, double wall_ms,
     double tsnap = scheduled(e->out.snapshot_first, e->out.snapshot_delta,
                              e->next_snapshot);
     double t = fmin(ts, tsnap);
-    if (!(t < t_next) || t > t_end * (1 + 1e-12)) break;
+    if (!(t < t_next) || t > t_end * (1 + 1e-12)) return 0;
     if (ts == t && e->with_gravity) {
       /* at the step's own time: a particle's potential is that of its
        * last force step, which for the active ones is this one - drifted
@@ -216,8 +213,20 @@ int outputs_after_step(struct engine *e, integertime_t next, double wall_ms,
       if (rc) return -1;
       e->last_snapshot_time = t;
       e->next_snapshot++;
+      e->step_props |= STEP_PROP_SNAPSHOT;
     }
   }
+}
+
+int outputs_after_step(struct engine *e, integertime_t next,
+                       const struct step_timing *timing, struct sph_error *err) {
+  /* before any output: a snapshot's gravity may run tasks of its own */
+  double dead_ms = dead_time_ms(e, timing->run_ms);
+  if (e->out.task_dump_every > 0 && e->step % e->out.task_dump_every == 0 &&
+      task_dump(e, err))
+    return -1;
+  if (write_due_outputs(e, next, err)) return -1;
+  step_line(e, timing->wall_ms, dead_ms);
   progress(e, timeline_time(&e->tl, e->ti_current));
   return 0;
 }

@@ -129,3 +129,9 @@ void hydro_kick(const struct hydro_props *hp, const struct part *p,
 double hydro_timestep(const struct hydro_props *hp, const struct part *p) {
   return 2.0 * hp->cfl * hp->kernel.gamma * p->h / p->v_sig_max;
 }
+
+const char *hydro_scheme_name(const struct hydro_props *hp) {
+  return hp->formulation == FORMULATION_PRESSURE_ENERGY
+             ? "Pressure-Energy SPH with grad-h (Hopkins 2013)"
+             : "Density-Energy SPH with grad-h (Price 2012)";
+}

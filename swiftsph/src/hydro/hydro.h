@@ -48,4 +48,7 @@ double hydro_timestep(const struct hydro_props *hp, const struct part *p);
  * c = sqrt(gamma P / rho). */
 void hydro_set_pressure(const struct hydro_props *hp, struct part *p);
 
+/* The scheme in words, with its reference (for the outputs' headers). */
+const char *hydro_scheme_name(const struct hydro_props *hp);
+
 #endif

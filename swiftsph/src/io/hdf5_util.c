@@ -95,6 +95,51 @@ void h5u_write_string(struct h5_status *s, hid_t loc, const char *name, const ch
   if (type >= 0) H5Tclose(type);
 }
 
+/* Writes all of `values` (memory type mem_type, of the extent of space)
+ * into a new dataset `name` of loc stored as file_type. */
+static void write_whole_dataset(struct h5_status *s, hid_t loc, const char *name,
+                                hid_t file_type, hid_t mem_type, hid_t space,
+                                const void *values) {
+  hid_t dataset = H5Dcreate2(loc, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT,
+                             H5P_DEFAULT);
+  herr_t status = dataset < 0 ? -1
+                              : H5Dwrite(dataset, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                                         values);
+  if (dataset >= 0 && H5Dclose(dataset) < 0) status = -1;
+  if (status < 0) {
+    char where[256];
+    h5u_fail(s, "cannot write dataset %s/%s", object_name(loc, where, sizeof where), name);
+  }
+}
+
+void h5u_write_dataset(struct h5_status *s, hid_t loc, const char *name, hid_t file_type,
+                       hid_t mem_type, const void *values, long long rows, int columns) {
+  if (s->failed) return;
+  const hsize_t dims[2] = {(hsize_t)rows, (hsize_t)columns};
+  hid_t space = H5Screate_simple(columns == 1 ? 1 : 2, dims, NULL);
+  if (space < 0) {
+    h5u_fail(s, "cannot make the shape of dataset %s", name);
+    return;
+  }
+  write_whole_dataset(s, loc, name, file_type, mem_type, space, values);
+  H5Sclose(space);
+}
+
+void h5u_write_text_dataset(struct h5_status *s, hid_t loc, const char *name,
+                            const char *texts, int count, size_t width) {
+  if (s->failed) return;
+  const hsize_t dims[1] = {(hsize_t)count};
+  hid_t type = H5Tcopy(H5T_C_S1);
+  hid_t space = H5Screate_simple(1, dims, NULL);
+  if (type < 0 || space < 0 || H5Tset_size(type, width) < 0 ||
+      H5Tset_strpad(type, H5T_STR_NULLPAD) < 0)
+    h5u_fail(s, "cannot make the type of dataset %s", name);
+  else
+    write_whole_dataset(s, loc, name, type, type, space, texts);
+  if (space >= 0) H5Sclose(space);
+  if (type >= 0) H5Tclose(type);
+}
+
 /* The number of values of attribute attr, or -1 when it holds no number. */
 static int numeric_value_count(hid_t attr) {
   hid_t type = H5Aget_type(attr);

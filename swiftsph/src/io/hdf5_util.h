@@ -76,6 +76,17 @@ void h5u_write_int(struct h5_status *s, hid_t loc, const char *name, int value);
  * (NULL is written as the empty string). */
 void h5u_write_string(struct h5_status *s, hid_t loc, const char *name, const char *text);
 
+/* Writes dataset `name` of loc: rows x columns values (a 1-D dataset when
+ * columns is 1) of memory type mem_type from `values`, stored as
+ * file_type.  Records a failure naming the dataset. */
+void h5u_write_dataset(struct h5_status *s, hid_t loc, const char *name, hid_t file_type,
+                       hid_t mem_type, const void *values, long long rows, int columns);
+
+/* Writes 1-D dataset `name` of loc holding `count` fixed-length strings of
+ * `width` bytes each (NUL-padded), the i-th at texts + i * width. */
+void h5u_write_text_dataset(struct h5_status *s, hid_t loc, const char *name,
+                            const char *texts, int count, size_t width);
+
 /* Reads numeric attribute `name` of loc, converted to mem_type, into out,
  * which has room for `max` values.  Returns the attribute's number of values
  * (nothing is read when that exceeds max), 0 when loc has no such

@@ -1,54 +1,66 @@
 /* snapshot.c - the snapshot writer (see snapshot.h and
- * docs/swiftsph/snapshots.md).
+ * docs/swiftsph/snapshots.md): checking the input, the particle datasets
+ * and the file.
  *
- * snapshot_write checks the caller's header and particle groups, writes the
- * whole file under a temporary name in the target directory (metadata
- * groups first, with the Header counting each group's particles under its
- * type; then for each particle group its PartType<n> group with one dataset
- * per field, gathered from the strided caller data into a buffer of
- * ROWS_PER_BLOCK particles at a time),
- * closes and fsyncs it, and renames it over the final name: rename() within
- * a directory is atomic, so readers see either the old file or the complete
- * new one. */
+ * snapshot_write checks the caller's header, grid and particle groups,
+ * writes the whole file under a temporary name in the target directory
+ * (metadata groups first, snapshot_metadata.c; then for each particle group
+ * its PartType<n> group with one dataset per field, gathered from the
+ * strided caller data - in cell order when a grid is given,
+ * snapshot_cells.c - into a buffer of ROWS_PER_BLOCK particles at a time;
+ * then the Cells group), closes it and publishes it over the final name
+ * (atomic_file.h). */
 #define _POSIX_C_SOURCE 200809L
 
 #include "io/snapshot.h"
 
-#include "io/hdf5_util.h"
+#include "io/atomic_file.h"
+#include "io/snapshot_internal.h"
 
 #include <errno.h>
-#include <fcntl.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
-#include <unistd.h>
 
 /* Particles converted per block: 64 Ki rows of 3 doubles are 1.5 MiB. */
 enum { ROWS_PER_BLOCK = 1 << 16 };
 
-enum { MAX_PATH = 4096 };
-
 static const char COORDINATES[] = "Coordinates";
-static const char PERIODIC_PARAMETER[] = "InitialConditions:periodic";
 
 /* Symbols of the base units, as SWIFT names them, and their cgs units. */
 static const char *const unit_symbols[UNIT_BASE_COUNT] = {"U_M", "U_L", "U_t", "U_I",
                                                           "U_T"};
 static const char *const cgs_symbols[UNIT_BASE_COUNT] = {"g", "cm", "s", "A", "K"};
 
+/* Every policy bit a caller may set (enum snapshot_policy). */
+static const unsigned KNOWN_POLICIES =
+    SNAPSHOT_POLICY_STEAL | SNAPSHOT_POLICY_HYDRO | SNAPSHOT_POLICY_SELF_GRAVITY |
+    SNAPSHOT_POLICY_RECONSTRUCT_MULTIPOLES | SNAPSHOT_POLICY_TIME_STEP_LIMITER;
+
 /* ---- Checking the caller's input ------------------------------------------ */
 
-static size_t component_size(enum io_type type) {
+size_t snapshot_component_size(enum io_type type) {
   switch (type) {
   case IO_FLOAT: return sizeof(float);
   case IO_DOUBLE: return sizeof(double);
   case IO_INT64: return sizeof(int64_t);
   }
   return 0;
+}
+
+const char *snapshot_group_name(int type, char *buf, size_t size) {
+  snprintf(buf, size, "PartType%d", type);
+  return buf;
+}
+
+const struct io_field *snapshot_coordinates(const struct io_particle_group *g) {
+  for (int i = 0; i < g->field_count; i++) {
+    if (strcmp(g->fields[i].name, COORDINATES) == 0) return &g->fields[i];
+  }
+  return NULL;
 }
 
 static int check_attributes(struct h5_status *s, const char *group,
@@ -62,28 +74,52 @@ static int check_attributes(struct h5_status *s, const char *group,
   return 0;
 }
 
-static int check_header(struct h5_status *s, const struct snapshot_header *h) {
-  if (!h) return h5u_fail(s, "no header given");
-  if (!h->units) return h5u_fail(s, "the header has no unit system");
-  struct sph_error units_error;
-  if (units_check(h->units, "the header's unit system", &units_error) < 0)
-    return h5u_fail(s, "%s", units_error.msg);
+static int check_constants(struct h5_status *s, const struct io_constant *list,
+                           int count) {
+  if (count < 0 || (count > 0 && !list))
+    return h5u_fail(s, "%d physical constants given without a list", count);
+  for (int i = 0; i < count; i++) {
+    if (!list[i].name || !*list[i].name || strchr(list[i].name, '/'))
+      return h5u_fail(s, "physical constant %d has no name or a '/' in it", i);
+    if (!isfinite(list[i].cgs))
+      return h5u_fail(s, "physical constant %s is %g", list[i].name, list[i].cgs);
+  }
+  return 0;
+}
+
+static int check_run(struct h5_status *s, const struct snapshot_header *h) {
   for (int axis = 0; axis < 3; axis++) {
     if (!isfinite(h->box[axis]) || h->box[axis] <= 0.0)
       return h5u_fail(s, "BoxSize[%d] is %g; it must be finite and positive", axis,
                       h->box[axis]);
   }
   if (!isfinite(h->time)) return h5u_fail(s, "the time is %g", h->time);
-  if (check_attributes(s, "HydroScheme", h->hydro_scheme, h->hydro_scheme_count) < 0 ||
-      check_attributes(s, "GravityScheme", h->gravity_scheme, h->gravity_scheme_count) < 0)
-    return -1;
-  return check_attributes(s, "Parameters", h->parameters, h->parameter_count);
+  if (!(h->time_base >= 0.0) || !isfinite(h->time_base))
+    return h5u_fail(s, "the time base is %g; it must be finite and >= 0", h->time_base);
+  if (h->policies & ~KNOWN_POLICIES)
+    return h5u_fail(s, "unknown policy bits 0x%x", h->policies & ~KNOWN_POLICIES);
+  for (int type = 0; type < SNAPSHOT_PARTICLE_TYPES; type++) {
+    if (!isfinite(h->initial_mass[type]) || h->initial_mass[type] < 0.0)
+      return h5u_fail(s, "InitialMassTable[%d] is %g", type, h->initial_mass[type]);
+  }
+  return h->cells ? snapshot_check_cells(s, h->cells) : 0;
 }
 
-/* "PartType1" for type 1 (type must be a valid one). */
-static const char *group_name(int type, char *buf, size_t size) {
-  snprintf(buf, size, "PartType%d", type);
-  return buf;
+static int check_header(struct h5_status *s, const struct snapshot_header *h) {
+  if (!h) return h5u_fail(s, "no header given");
+  if (!h->units) return h5u_fail(s, "the header has no unit system");
+  struct sph_error units_error;
+  if (units_check(h->units, "the header's unit system", &units_error) < 0)
+    return h5u_fail(s, "%s", units_error.msg);
+  if (check_run(s, h) < 0 ||
+      check_attributes(s, "HydroScheme", h->hydro_scheme, h->hydro_scheme_count) < 0 ||
+      check_attributes(s, "GravityScheme", h->gravity_scheme,
+                       h->gravity_scheme_count) < 0 ||
+      check_attributes(s, "UnusedParameters", h->unused_parameters,
+                       h->unused_parameter_count) < 0 ||
+      check_constants(s, h->constants, h->constant_count) < 0)
+    return -1;
+  return check_attributes(s, "Parameters", h->parameters, h->parameter_count);
 }
 
 /* Field f of the particle group named `group`, which has `rows` particles. */
@@ -92,16 +128,16 @@ static int check_field(struct h5_status *s, const char *group, const struct io_f
   if (!f->name || !*f->name || strchr(f->name, '/'))
     return h5u_fail(s, "%s: field name '%s' is empty or has a '/'", group,
                     f->name ? f->name : "(null)");
-  if (component_size(f->type) == 0)
+  const size_t size = snapshot_component_size(f->type);
+  if (size == 0)
     return h5u_fail(s, "%s: field %s has unknown type %d", group, f->name, (int)f->type);
   if (f->components != 1 && f->components != 3)
     return h5u_fail(s, "%s: field %s has %d components (1 or 3 allowed)", group, f->name,
                     f->components);
   if (rows > 0 && !f->data) return h5u_fail(s, "%s: field %s has no data", group, f->name);
-  if (rows > 0 && f->stride < (size_t)f->components * component_size(f->type))
+  if (rows > 0 && f->stride < (size_t)f->components * size)
     return h5u_fail(s, "%s: field %s has stride %zu, less than its value's %zu bytes",
-                    group, f->name, f->stride,
-                    (size_t)f->components * component_size(f->type));
+                    group, f->name, f->stride, (size_t)f->components * size);
   if (strcmp(f->name, COORDINATES) == 0 && (f->components != 3 || f->type == IO_INT64))
     return h5u_fail(s, "%s: field %s must have 3 float or double components", group,
                     COORDINATES);
@@ -113,11 +149,10 @@ static int check_group(struct h5_status *s, const struct io_particle_group *g) {
   if (g->type < 0 || g->type >= SNAPSHOT_PARTICLE_TYPES)
     return h5u_fail(s, "particle type %d given (0 to %d allowed)", g->type,
                     SNAPSHOT_PARTICLE_TYPES - 1);
-  group_name(g->type, group, sizeof group);
+  snapshot_group_name(g->type, group, sizeof group);
   if (g->count < 0) return h5u_fail(s, "%s: %lld particles", group, g->count);
   if (g->field_count < 0 || (g->field_count > 0 && !g->fields))
     return h5u_fail(s, "%s: %d fields given without a table", group, g->field_count);
-  int has_coordinates = 0;
   for (int i = 0; i < g->field_count; i++) {
     const struct io_field *f = &g->fields[i];
     if (check_field(s, group, f, g->count) < 0) return -1;
@@ -125,9 +160,9 @@ static int check_group(struct h5_status *s, const struct io_particle_group *g) {
       if (strcmp(f->name, g->fields[j].name) == 0)
         return h5u_fail(s, "%s: field %s is given twice", group, f->name);
     }
-    has_coordinates |= strcmp(f->name, COORDINATES) == 0;
   }
-  if (!has_coordinates) return h5u_fail(s, "%s: no %s field given", group, COORDINATES);
+  if (!snapshot_coordinates(g))
+    return h5u_fail(s, "%s: no %s field given", group, COORDINATES);
   return 0;
 }
 
@@ -142,220 +177,6 @@ static int check_groups(struct h5_status *s, const struct io_particle_group *gro
     }
   }
   return 0;
-}
-
-/* ---- Paths: the temporary file and the directory -------------------------- */
-
-/* `<dir>/.<name>.tmp` for path `<dir>/<name>`; the directory into dir
- * ("." when path has none). */
-static int split_path(struct h5_status *s, char *tmp, char *dir) {
-  const char *slash = strrchr(s->path, '/');
-  const char *name = slash ? slash + 1 : s->path;
-  if (!*name) return h5u_fail(s, "the path names a directory, not a file");
-  const int dir_length = slash ? (int)(slash - s->path) + 1 : 0;
-  if (snprintf(tmp, MAX_PATH, "%.*s.%s.tmp", dir_length, s->path, name) >= MAX_PATH)
-    return h5u_fail(s, "the path is too long");
-  if (dir_length)
-    snprintf(dir, MAX_PATH, "%.*s", dir_length, s->path);
-  else
-    snprintf(dir, MAX_PATH, ".");
-  return 0;
-}
-
-static int check_directory(struct h5_status *s, const char *dir) {
-  if (access(dir, W_OK | X_OK) != 0)
-    return h5u_fail(s, "cannot write into directory '%s': %s", dir, strerror(errno));
-  return 0;
-}
-
-/* ---- Metadata groups ------------------------------------------------------ */
-
-/* Each group's count under its type, 0 for the others.  Gadget's
- * convention: NumPart_Total holds the low 32 bits of each count and
- * NumPart_Total_HighWord the rest. */
-static void write_particle_counts(struct h5_status *s, hid_t header,
-                                  const struct io_particle_group *groups, int count) {
-  enum { TYPES = SNAPSHOT_PARTICLE_TYPES };
-  long long this_file[TYPES] = {0};
-  unsigned low[TYPES] = {0}, high[TYPES] = {0};
-  int can_have[TYPES] = {0};
-  for (int i = 0; i < count; i++) {
-    const int type = groups[i].type;
-    this_file[type] = groups[i].count;
-    low[type] = (unsigned)(groups[i].count & 0xffffffffLL);
-    high[type] = (unsigned)(groups[i].count >> 32);
-    can_have[type] = 1;
-  }
-  h5u_write_numbers(s, header, "NumPart_ThisFile", H5T_STD_I64LE, H5T_NATIVE_LLONG,
-                    this_file, TYPES);
-  h5u_write_numbers(s, header, "NumPart_Total", H5T_STD_U32LE, H5T_NATIVE_UINT, low,
-                    TYPES);
-  h5u_write_numbers(s, header, "NumPart_Total_HighWord", H5T_STD_U32LE, H5T_NATIVE_UINT,
-                    high, TYPES);
-  h5u_write_numbers(s, header, "CanHaveTypes", H5T_STD_I32LE, H5T_NATIVE_INT, can_have,
-                    TYPES);
-}
-
-/* In the form swiftsimio parses ("%H:%M:%S %Y-%m-%d %Z"), in UTC so that it
- * does not depend on the machine's time zone. */
-static void write_snapshot_date(struct h5_status *s, hid_t header) {
-  char date[64] = "";
-  const time_t now = time(NULL);
-  struct tm utc;
-  if (gmtime_r(&now, &utc)) strftime(date, sizeof date, "%H:%M:%S %Y-%m-%d UTC", &utc);
-  h5u_write_string(s, header, "Snapshot date", date);
-}
-
-static void write_header_group(struct h5_status *s, hid_t file,
-                               const struct snapshot_header *h,
-                               const struct io_particle_group *groups, int group_count) {
-  hid_t header = h5u_create_group(s, file, "Header");
-  if (header < 0) return;
-  const double mass_table[SNAPSHOT_PARTICLE_TYPES] = {0};
-  const unsigned entropy_flags[SNAPSHOT_PARTICLE_TYPES] = {0};
-  h5u_write_numbers(s, header, "BoxSize", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, h->box, 3);
-  write_particle_counts(s, header, groups, group_count);
-  h5u_write_numbers(s, header, "MassTable", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, mass_table,
-                    SNAPSHOT_PARTICLE_TYPES);
-  h5u_write_numbers(s, header, "Flag_Entropy_ICs", H5T_STD_U32LE, H5T_NATIVE_UINT,
-                    entropy_flags, SNAPSHOT_PARTICLE_TYPES);
-  h5u_write_int(s, header, "NumFilesPerSnapshot", 1);
-  h5u_write_int(s, header, "ThisFile", 0);
-  h5u_write_double(s, header, "Time", h->time);
-  h5u_write_double(s, header, "Redshift", 0.0);
-  h5u_write_double(s, header, "Scale-factor", 1.0);
-  h5u_write_int(s, header, "Dimension", 3);
-  /* yt picks its SWIFT reader (not its GADGET one) by this attribute. */
-  h5u_write_string(s, header, "Code", "SWIFT");
-  h5u_write_string(s, header, "OutputType", "FullVolume");
-  h5u_write_string(s, header, "RunName", h->run_name);
-  write_snapshot_date(s, header);
-  H5Gclose(header);
-}
-
-static void write_units_group(struct h5_status *s, hid_t file, const char *name,
-                              const struct unit_system *u) {
-  hid_t group = h5u_create_group(s, file, name);
-  if (group < 0) return;
-  for (int b = 0; b < UNIT_BASE_COUNT; b++)
-    h5u_write_double(s, group, units_attribute_name(b), units_base_cgs(u, b));
-  H5Gclose(group);
-}
-
-static const char *compiler_name(void) {
-#if defined(__clang__)
-  return "clang";
-#elif defined(__GNUC__)
-  return "gcc";
-#else
-  return "unknown";
-#endif
-}
-
-/* swiftsimio refuses a file whose Code/Code is not "SWIFT"; the file says
- * SWIFT because it follows SWIFT's layout, Program says who wrote it. */
-static void write_code_group(struct h5_status *s, hid_t file) {
-  hid_t code = h5u_create_group(s, file, "Code");
-  if (code < 0) return;
-  unsigned major = 0, minor = 0, release = 0;
-  H5get_libversion(&major, &minor, &release);
-  char hdf5_version[32];
-  snprintf(hdf5_version, sizeof hdf5_version, "%u.%u.%u", major, minor, release);
-  h5u_write_string(s, code, "Code", "SWIFT");
-  h5u_write_string(s, code, "Program", "swiftsph");
-  h5u_write_string(s, code, "Compiler Name", compiler_name());
-  h5u_write_string(s, code, "Compiler Version", __VERSION__);
-  h5u_write_string(s, code, "HDF5 library version", hdf5_version);
-  H5Gclose(code);
-}
-
-static void write_cosmology_group(struct h5_status *s, hid_t file) {
-  hid_t cosmology = h5u_create_group(s, file, "Cosmology");
-  if (cosmology < 0) return;
-  h5u_write_int(s, cosmology, "Cosmological run", 0);
-  H5Gclose(cosmology);
-}
-
-/* SWIFT's engine policies; pynbody and yt read "cosmological integration"
- * (without it pynbody takes the file for GADGET's, with GADGET's units). */
-static void write_policy_group(struct h5_status *s, hid_t file,
-                               const struct snapshot_header *h) {
-  const struct {
-    const char *name;
-    int on;
-  } policies[] = {{"hydro", h->hydro != 0},
-                  {"self gravity", h->self_gravity != 0},
-                  {"external gravity", 0},
-                  {"cosmological integration", 0},
-                  {"temperature", 0},
-                  {"cooling", 0},
-                  {"stars", 0},
-                  {"star formation", 0},
-                  {"feedback", 0},
-                  {"black holes", 0},
-                  {"fof search", 0},
-                  {"sink", 0},
-                  {"rt", 0}};
-  hid_t policy = h5u_create_group(s, file, "Policy");
-  if (policy < 0) return;
-  for (size_t i = 0; i < sizeof policies / sizeof policies[0]; i++)
-    h5u_write_int(s, policy, policies[i].name, policies[i].on);
-  H5Gclose(policy);
-}
-
-/* The shortest of %.15g and %.17g that reads back as the same double. */
-static const char *format_number(double x, char *buf, size_t size) {
-  snprintf(buf, size, "%.15g", x);
-  if (strtod(buf, NULL) != x) snprintf(buf, size, "%.17g", x);
-  return buf;
-}
-
-static void write_parameters_group(struct h5_status *s, hid_t file,
-                                   const struct snapshot_header *h) {
-  hid_t group = h5u_create_group(s, file, "Parameters");
-  if (group < 0) return;
-  for (int i = 0; i < h->parameter_count; i++) {
-    const struct io_attribute *p = &h->parameters[i];
-    char number[32];
-    if (strcmp(p->name, PERIODIC_PARAMETER) == 0) continue; /* written below */
-    h5u_write_string(s, group, p->name,
-                     p->text ? p->text : format_number(p->number, number, sizeof number));
-  }
-  h5u_write_string(s, group, PERIODIC_PARAMETER, h->periodic ? "1" : "0");
-  H5Gclose(group);
-}
-
-/* A group whose attributes are the given list, numbers as doubles. */
-static void write_attribute_group(struct h5_status *s, hid_t file, const char *name,
-                                  const struct io_attribute *list, int count) {
-  hid_t group = h5u_create_group(s, file, name);
-  if (group < 0) return;
-  for (int i = 0; i < count; i++) {
-    if (list[i].text)
-      h5u_write_string(s, group, list[i].name, list[i].text);
-    else
-      h5u_write_double(s, group, list[i].name, list[i].number);
-  }
-  H5Gclose(group);
-}
-
-static void write_metadata(struct h5_status *s, hid_t file,
-                           const struct snapshot_header *h,
-                           const struct io_particle_group *groups, int group_count) {
-  write_header_group(s, file, h, groups, group_count);
-  /* Values are stored in the internal units, so both groups are the same. */
-  write_units_group(s, file, "Units", h->units);
-  write_units_group(s, file, "InternalCodeUnits", h->units);
-  write_code_group(s, file);
-  write_cosmology_group(s, file);
-  write_policy_group(s, file, h);
-  write_parameters_group(s, file, h);
-  /* yt reads HydroScheme even from a file without gas. */
-  write_attribute_group(s, file, "HydroScheme", h->hydro_scheme, h->hydro_scheme_count);
-  if (h->self_gravity)
-    write_attribute_group(s, file, "GravityScheme", h->gravity_scheme,
-                          h->gravity_scheme_count);
-  write_attribute_group(s, file, "SubgridScheme", NULL, 0);
 }
 
 /* ---- Particle datasets ---------------------------------------------------- */
@@ -373,12 +194,14 @@ static hid_t stored_type(const struct io_field *f) {
                                 : H5T_STD_I64LE;
 }
 
-/* The PartType<n> group being written: its id, its name for messages and
- * the rows of its datasets. */
+/* The PartType<n> group being written: its id, its name for messages, the
+ * rows of its datasets and which particle each row holds (NULL: row i is
+ * particle i). */
 struct open_group {
   hid_t id;
   char name[16];
   long long rows;
+  const long long *order;
 };
 
 static hid_t create_field_dataset(struct h5_status *s, const struct open_group *g,
@@ -393,14 +216,17 @@ static hid_t create_field_dataset(struct h5_status *s, const struct open_group *
   return dataset;
 }
 
-/* Copies particles first .. first+count-1 of f into buffer, one value after
- * the other. */
-static void gather_rows(const struct io_field *f, long long first, long long count,
-                        char *buffer) {
-  const size_t row_bytes = (size_t)f->components * component_size(f->type);
-  const char *source = (const char *)f->data + (size_t)first * f->stride;
-  for (long long i = 0; i < count; i++)
-    memcpy(buffer + (size_t)i * row_bytes, source + (size_t)i * f->stride, row_bytes);
+/* Copies the particles of rows first .. first+count-1 of f into buffer, one
+ * value after the other. */
+static void gather_rows(const struct open_group *g, const struct io_field *f,
+                        long long first, long long count, char *buffer) {
+  const size_t row_bytes = (size_t)f->components * snapshot_component_size(f->type);
+  const char *data = f->data;
+  for (long long r = first; r < first + count; r++) {
+    const long long particle = g->order ? g->order[r] : r;
+    memcpy(buffer + (size_t)(r - first) * row_bytes, data + (size_t)particle * f->stride,
+           row_bytes);
+  }
 }
 
 /* " (No space left on device)" when a system call behind a failed HDF5 call
@@ -438,14 +264,14 @@ static void write_field_values(struct h5_status *s, hid_t dataset,
   const long long rows = g->rows;
   if (rows == 0) return;
   const long long block = rows < ROWS_PER_BLOCK ? rows : ROWS_PER_BLOCK;
-  char *buffer = malloc((size_t)block * f->components * component_size(f->type));
+  char *buffer = malloc((size_t)block * f->components * snapshot_component_size(f->type));
   if (!buffer) {
     h5u_fail(s, "out of memory for a block of field %s", f->name);
     return;
   }
   for (long long first = 0; first < rows && !s->failed; first += block) {
     const long long count = rows - first < block ? rows - first : block;
-    gather_rows(f, first, count, buffer);
+    gather_rows(g, f, first, count, buffer);
     write_rows(s, dataset, g, f, first, count, buffer);
   }
   free(buffer);
@@ -540,19 +366,48 @@ static void write_field(struct h5_status *s, const struct open_group *g,
   if (H5Dclose(dataset) < 0) h5u_fail(s, "cannot close dataset %s/%s", g->name, f->name);
 }
 
+/* SWIFT's counts on each particle group (the file holds all particles:
+ * NumberOfParticles is also the total). */
+static void write_group_counts(struct h5_status *s, const struct open_group *g,
+                               int field_count) {
+  h5u_write_numbers(s, g->id, "NumberOfParticles", H5T_STD_I64LE, H5T_NATIVE_LLONG,
+                    &g->rows, 1);
+  h5u_write_numbers(s, g->id, "TotalNumberOfParticles", H5T_STD_I64LE, H5T_NATIVE_LLONG,
+                    &g->rows, 1);
+  h5u_write_int(s, g->id, "NumberOfFields", field_count);
+}
+
 static void write_particle_group(struct h5_status *s, hid_t file,
                                  const struct io_particle_group *particles,
-                                 const struct unit_system *units) {
-  struct open_group g = {.rows = particles->count};
-  group_name(particles->type, g.name, sizeof g.name);
+                                 const long long *order, const struct unit_system *units) {
+  struct open_group g = {.rows = particles->count, .order = order};
+  snapshot_group_name(particles->type, g.name, sizeof g.name);
   g.id = h5u_create_group(s, file, g.name);
   if (g.id < 0) return;
+  write_group_counts(s, &g, particles->field_count);
   for (int i = 0; i < particles->field_count && !s->failed; i++)
     write_field(s, &g, &particles->fields[i], units);
   H5Gclose(g.id);
 }
 
-/* ---- The file and its atomic publication ---------------------------------- */
+/* Each group's datasets (in cell order with a grid), then the Cells group.
+ * A group's row order is freed once its datasets are written, so at most
+ * one is held at a time. */
+static void write_particle_groups(struct h5_status *s, hid_t file,
+                                  const struct snapshot_header *h,
+                                  const struct io_particle_group *groups, int count) {
+  struct cell_index indices[SNAPSHOT_PARTICLE_TYPES] = {{0}};
+  for (int i = 0; i < count && !s->failed; i++) {
+    if (h->cells && cell_index_build(s, h->cells, &groups[i], &indices[i]) < 0) break;
+    write_particle_group(s, file, &groups[i], indices[i].order, h->units);
+    cell_index_free_order(&indices[i]);
+  }
+  if (h->cells) snapshot_write_cells(s, file, h->cells, groups, indices, count);
+  for (int i = 0; i < count; i++)
+    cell_index_free(&indices[i]);
+}
+
+/* ---- The file ------------------------------------------------------------- */
 
 static int write_file(struct h5_status *s, const char *tmp, const struct snapshot_header *h,
                       const struct io_particle_group *groups, int group_count) {
@@ -564,9 +419,8 @@ static int write_file(struct h5_status *s, const char *tmp, const struct snapsho
                          access_list >= 0 ? access_list : H5P_DEFAULT);
   if (access_list >= 0) H5Pclose(access_list);
   if (file < 0) return h5u_fail(s, "cannot create the temporary file '%s'", tmp);
-  write_metadata(s, file, h, groups, group_count);
-  for (int i = 0; i < group_count && !s->failed; i++)
-    write_particle_group(s, file, &groups[i], h->units);
+  snapshot_write_metadata(s, file, h, groups, group_count);
+  write_particle_groups(s, file, h, groups, group_count);
   errno = 0;
   const herr_t closed = H5Fclose(file);
   const int error = errno;
@@ -577,49 +431,21 @@ static int write_file(struct h5_status *s, const char *tmp, const struct snapsho
   return s->failed ? -1 : 0;
 }
 
-static int sync_file(struct h5_status *s, const char *tmp) {
-  int fd = open(tmp, O_RDONLY);
-  if (fd < 0 || fsync(fd) != 0) {
-    const int error = errno;
-    if (fd >= 0) close(fd);
-    return h5u_fail(s, "cannot fsync '%s': %s", tmp, strerror(error));
-  }
-  if (close(fd) != 0) return h5u_fail(s, "cannot close '%s': %s", tmp, strerror(errno));
-  return 0;
-}
-
-/* Makes the rename itself durable.  A failure is not reported: the complete
- * file is already under its final name, and some file systems do not sync
- * directories. */
-static void sync_directory(const char *dir) {
-  int fd = open(dir, O_RDONLY | O_DIRECTORY);
-  if (fd < 0) return;
-  fsync(fd);
-  close(fd);
-}
-
-static int publish(struct h5_status *s, const char *tmp, const char *dir) {
-  if (sync_file(s, tmp) < 0) return -1;
-  if (rename(tmp, s->path) != 0)
-    return h5u_fail(s, "cannot rename '%s' to it: %s", tmp, strerror(errno));
-  sync_directory(dir);
-  return 0;
-}
-
 int snapshot_write(const char *path, const struct snapshot_header *h,
                    const struct io_particle_group *groups, int group_count,
                    struct sph_error *e) {
   struct h5_status s = {.kind = "snapshot", .path = path ? path : "", .e = e};
-  char tmp[MAX_PATH], dir[MAX_PATH];
+  struct atomic_file out;
+  char why[sizeof e->msg];
   if (!*s.path) return h5u_fail(&s, "no path given");
-  if (check_header(&s, h) < 0 || check_groups(&s, groups, group_count) < 0 ||
-      split_path(&s, tmp, dir) < 0 || check_directory(&s, dir) < 0)
-    return -1;
+  if (check_header(&s, h) < 0 || check_groups(&s, groups, group_count) < 0) return -1;
+  if (atomic_begin(&out, s.path, why, sizeof why) < 0) return h5u_fail(&s, "%s", why);
   struct h5u_saved saved;
   h5u_enter(&saved);
-  int status = write_file(&s, tmp, h, groups, group_count);
+  int status = write_file(&s, out.tmp, h, groups, group_count);
   h5u_leave(&saved);
-  if (status == 0) status = publish(&s, tmp, dir);
-  if (status < 0) remove(tmp);
+  if (status == 0 && atomic_publish(&out, why, sizeof why) < 0)
+    status = h5u_fail(&s, "%s", why);
+  if (status < 0) atomic_abandon(&out);
   return status;
 }

@@ -1,12 +1,16 @@
 /* snapshot.h - writes swiftsph's snapshots: HDF5 files in SWIFT's layout, so
- * that swiftsimio, yt and pynbody open them with their units.
+ * that swiftsimio, yt, pynbody and SWIFT's own analysis scripts open them
+ * with their units, and swiftsimio and pynbody can load a region of one.
  *
  * The writer knows nothing of swiftsph's particle structs: the caller hands
  * one group per particle type written (SWIFT's PartType0 gas, PartType1
  * dark matter, ...), each a table of fields; a field is a pointer to the
  * first particle's value and the stride in bytes to the next particle's, so
- * that the table can point into an array of structs.  The layout (groups,
- * attributes, unit exponents) is described in docs/swiftsph/snapshots.md. */
+ * that the table can point into an array of structs.  Given the top-level
+ * cell grid, the writer stores each group's particles cell by cell (without
+ * reordering the caller's arrays) and indexes them in the Cells group.  The
+ * layout (groups, attributes, unit exponents) is described in
+ * docs/swiftsph/snapshots.md. */
 #ifndef SWIFTSPH_IO_SNAPSHOT_H
 #define SWIFTSPH_IO_SNAPSHOT_H
 
@@ -65,17 +69,54 @@ struct io_particle_group {
   int field_count;
 };
 
+/* SWIFT's name of each particle type ("Gas", "DM", ... as in the Header's
+ * PartTypeNames), for type 0 .. SNAPSHOT_PARTICLE_TYPES - 1. */
+const char *snapshot_type_name(int type);
+
+/* The top-level cell grid that the particles are written in the order of:
+ * cell (i, j, k) spans origin + (i, j, k) * width to one width more, and is
+ * cell number (i * cdim[1] + j) * cdim[2] + k of the Cells group. */
+struct snapshot_cells {
+  int cdim[3];      /* cells per axis, each >= 1 */
+  double origin[3]; /* lower corner of cell (0, 0, 0), finite */
+  double width[3];  /* each finite and > 0 */
+};
+
+/* SWIFT's engine policies that a swiftsph run can have, by their bit in
+ * SWIFT's list (the Policy group holds all of SWIFT's, 0 unless set). */
+enum snapshot_policy {
+  SNAPSHOT_POLICY_STEAL = 1u << 1,                  /* "steal" */
+  SNAPSHOT_POLICY_HYDRO = 1u << 7,                  /* "hydro" */
+  SNAPSHOT_POLICY_SELF_GRAVITY = 1u << 8,           /* "self gravity" */
+  SNAPSHOT_POLICY_RECONSTRUCT_MULTIPOLES = 1u << 12, /* "reconstruct multi-poles" */
+  SNAPSHOT_POLICY_TIME_STEP_LIMITER = 1u << 21,     /* "time-step limiter" */
+};
+
+/* A physical constant: written in PhysicalConstants/CGS as `cgs` and in
+ * PhysicalConstants/InternalUnits converted with its unit exponents. */
+struct io_constant {
+  const char *name; /* SWIFT's name where SWIFT has the constant */
+  double cgs;       /* finite */
+  float exponents[UNIT_BASE_COUNT];
+};
+
 /* What the snapshot's metadata groups hold. */
 struct snapshot_header {
   double box[3];       /* BoxSize, internal units, each finite and > 0 */
   double time;         /* simulation time, internal units */
+  double time_base;    /* Header/TimeBase_dt: the time line's tick (>= 0) */
   int periodic;        /* 0 or 1: written as Parameters/InitialConditions:periodic */
   const struct unit_system *units; /* the internal units the values are in */
-  /* The physics of the run, written as Policy "hydro" and "self gravity"
-   * (0 or 1).  GravityScheme is written only with self gravity; HydroScheme
-   * always (yt opens it even in a file without gas), empty when
-   * hydro_scheme_count is 0. */
-  int hydro, self_gravity;
+  /* SNAPSHOT_POLICY_* bits of the run.  GravityScheme is written only with
+   * self gravity; HydroScheme always (yt opens it even in a file without
+   * gas), empty when hydro_scheme_count is 0. */
+  unsigned policies;
+  /* Header/InitialMassTable: each type's mean particle mass at the start
+   * (0 for a type without particles). */
+  double initial_mass[SNAPSHOT_PARTICLE_TYPES];
+  /* NULL: the particles are written in the caller's order and there is no
+   * Cells group (initial-conditions files). */
+  const struct snapshot_cells *cells;
   /* Written as attributes of group HydroScheme, numbers as 1-element double
    * arrays.  swiftsimio reads "Adiabatic index", "Scheme", "Kernel function",
    * "Kernel eta", "Kernel target N_ngb", "CFL parameter", "Dimension"... */
@@ -90,6 +131,13 @@ struct snapshot_header {
    * that reads back to the same double). */
   const struct io_attribute *parameters;
   int parameter_count;
+  /* Group UnusedParameters, in the same form: parameters given to the run
+   * that it did not use. */
+  const struct io_attribute *unused_parameters;
+  int unused_parameter_count;
+  /* Group PhysicalConstants. */
+  const struct io_constant *constants;
+  int constant_count;
   const char *run_name; /* Header RunName; NULL writes "" */
 };
 
@@ -97,10 +145,12 @@ struct snapshot_header {
  *
  * At least one group must be given, each type at most once; groups are
  * written as given (a group of 0 particles has empty datasets: callers leave
- * out the types they have none of).  The Header's NumPart_ThisFile,
- * NumPart_Total (+ _HighWord) and CanHaveTypes count the groups' particles
- * per type (0 for the types not given); MassTable is all zeros, masses
- * being per-particle datasets.
+ * out the types they have none of), each also under SWIFT's alias
+ * (GasParticles, DMParticles, ...), with its NumberOfParticles,
+ * TotalNumberOfParticles and NumberOfFields.  The Header's NumPart_ThisFile,
+ * NumPart_Total (+ _HighWord), TotalNumberOfParticles and CanHaveTypes
+ * count the groups' particles per type (0 for the types not given);
+ * MassTable is all zeros, masses being per-particle datasets.
  *
  * In each group one field must be "Coordinates" with 3 components of
  * IO_FLOAT or IO_DOUBLE; it is stored as double whatever its type.  pynbody
@@ -110,13 +160,21 @@ struct snapshot_header {
  * as "0" or "1" (yt parses it with int()); an entry of that name in
  * h->parameters is skipped.
  *
+ * With h->cells, each group's rows are its particles sorted by the grid cell
+ * their Coordinates fall in (those outside the grid count in the nearest
+ * cell), in the caller's order within a cell, and the Cells group holds,
+ * per type, each cell's count, offset, file (0) and the bounds of its
+ * particles (MinPositions, MaxPositions: a particle that drifted out of its
+ * cell widens them).
+ *
  * The file is first written as `<dir>/.<name>.tmp` (converting the fields
  * to contiguous buffers a block of particles at a time, never the whole
- * array at once), closed, fsync'ed and only then renamed over `path`, so a
- * crash or an error never leaves a truncated file under the final name and
- * an existing `path` is replaced only by a complete file.
+ * array at once), closed, fsync'ed and only then renamed over `path`
+ * (atomic_file.h), so a crash or an error never leaves a truncated file
+ * under the final name and an existing `path` is replaced only by a
+ * complete file.
  *
- * Returns 0 on success.  On failure (bad header, groups or fields, a
+ * Returns 0 on success.  On failure (bad header, grid, groups or fields, a
  * directory that does not exist or is not writable, any HDF5 or file-system
  * step failing) removes the temporary, leaves `path` as it was, fills e
  * with one line naming the path, the group and the failing step or value,

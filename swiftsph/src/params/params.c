@@ -311,15 +311,18 @@ void params_require_validated(const struct params *p, const char *caller) {
     misuse("%s: used before a successful params_validate", caller);
 }
 
-/* The validated entry of name, which the program reads as type. */
+/* The validated entry of name, which the program reads as type; marks it
+ * read.  The store stays logically const: the mark records what the
+ * program asked for, not a value. */
 static const struct param_entry *entry_to_read(const struct params *p,
                                                const char *name,
                                                enum param_type type) {
-  const struct param_entry *entry = &p->entries[index_of(p, name)];
+  struct param_entry *entry = &p->entries[index_of(p, name)];
   if (entry->spec->type != type)
     misuse("%s is a %s, not a %s", name, param_type_name(entry->spec->type),
            param_type_name(type));
   params_require_validated(p, name);
+  entry->read = 1;
   return entry;
 }
 
@@ -348,15 +351,35 @@ int params_is_given(const struct params *p, const char *name) {
   return p->entries[index_of(p, name)].origin > ORIGIN_FALLBACK;
 }
 
-void params_foreach(const struct params *p,
-                    void (*fn)(void *ctx, const char *name, const char *value),
-                    void *ctx) {
-  params_require_validated(p, "params_foreach");
+/* fn for every entry, or only for those given but not read. */
+static void visit(const struct params *p, int unused_only,
+                  void (*fn)(void *ctx, const char *name, const char *value),
+                  void *ctx) {
   for (int i = 0; i < p->count; i++) {
     const struct param_entry *entry = &p->entries[i];
+    if (unused_only && !param_entry_given_but_unread(entry)) continue;
     char buf[PARAM_TEXT_MAX];
     fn(ctx, entry->spec->name,
        param_format_value(entry->spec, &entry->value,
                           params_entry_text(entry), buf));
   }
+}
+
+void params_foreach(const struct params *p,
+                    void (*fn)(void *ctx, const char *name, const char *value),
+                    void *ctx) {
+  params_require_validated(p, "params_foreach");
+  visit(p, 0, fn, ctx);
+}
+
+void params_foreach_unused(const struct params *p,
+                           void (*fn)(void *ctx, const char *name,
+                                      const char *value),
+                           void *ctx) {
+  params_require_validated(p, "params_foreach_unused");
+  visit(p, 1, fn, ctx);
+}
+
+int param_entry_given_but_unread(const struct param_entry *entry) {
+  return !entry->read && entry->origin > ORIGIN_FALLBACK;
 }

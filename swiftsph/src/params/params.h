@@ -106,18 +106,36 @@ int params_is_given(const struct params *p, const char *name);
 /* Calls fn once per parameter, in table order, with its name and validated
  * value as text in the form params_read_file reads back to the same value
  * (doubles in their shortest exact form, booleans as true/false, a VEC3 as
- * "[a, b, c]", strings as they are).  The strings live for the call only. */
+ * "[a, b, c]", strings as they are).  The strings live for the call only.
+ * Neither this nor params_is_given counts as reading a parameter. */
 void params_foreach(const struct params *p,
                     void (*fn)(void *ctx, const char *name, const char *value),
                     void *ctx);
 
-/* Writes every parameter's validated value as a YAML parameter file grouped
+/* The same over the parameters given above the table's fallback that the
+ * program has not read (those of params_write_unused): what a snapshot's
+ * UnusedParameters group lists. */
+void params_foreach_unused(const struct params *p,
+                           void (*fn)(void *ctx, const char *name,
+                                      const char *value),
+                           void *ctx);
+
+/* Writes the validated value of every parameter the program has read (with
+ * a getter, since the store was created) as a YAML parameter file grouped
  * by section, each line commented with where the value came from and its
- * help.  The file re-reads to the same values.  Written to path.tmp, then
- * renamed to path, so that path is either the old or the complete new file.
- * Fails naming the path with strerror when it cannot be written. */
+ * help: SWIFT's used_parameters.yml.  The file re-reads to the same values
+ * of those parameters.  Written to path.tmp, then renamed to path, so that
+ * path is either the old or the complete new file.  Fails naming the path
+ * with strerror when it cannot be written. */
 int params_write_used(const struct params *p, const char *path,
                       struct sph_error *e);
+
+/* The same for the parameters given above the table's fallback (a scene
+ * default, a file or an override) that the program has not read: SWIFT's
+ * unused_parameters.yml, the settings that had no effect on the run.  A
+ * file with only its heading when there are none. */
+int params_write_unused(const struct params *p, const char *path,
+                        struct sph_error *e);
 
 /* Prints the table for --help: name, type, default (or "(required)"), help,
  * and the choices or range where there are any. */

@@ -7,7 +7,8 @@
  *               getters
  * params_value.c  one value's text to its type and back
  * params_yaml.c   params_read_file
- * params_write.c  params_write_used and params_print_help */
+ * params_write.c  params_write_used, params_write_unused and
+ *                 params_print_help */
 #ifndef SWIFTSPH_PARAMS_INTERNAL_H
 #define SWIFTSPH_PARAMS_INTERNAL_H
 
@@ -38,6 +39,8 @@ struct param_entry {
   enum param_origin origin;
   char *where;             /* "path:line" when origin is ORIGIN_FILE */
   union param_value value; /* set by params_validate; strings use text */
+  int read;                /* a getter returned the value: the run uses it
+                              (used_parameters.yml, not unused_...) */
   /* The last params_read_file that named this key or (on the section's
    * first entry only) this section, and the line where: finds duplicates. */
   unsigned key_seen_read, key_seen_line;
@@ -82,6 +85,10 @@ int params_entry_in_section(const struct param_entry *entry,
 
 /* The entry's effective value text; NULL for a required one not given. */
 const char *params_entry_text(const struct param_entry *entry);
+
+/* 1 when a layer above the table's fallback gave the entry and the program
+ * has not read it (unused_parameters.yml, a snapshot's UnusedParameters). */
+int param_entry_given_but_unread(const struct param_entry *entry);
 
 /* Where the entry's value came from: "default", "scene default", the file's
  * "path:line" or "-P". */
