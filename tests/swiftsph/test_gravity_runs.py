@@ -75,8 +75,9 @@ LATTICE_BOUND = 1e-4
 # geometric criterion at the default theta_cr 0.5, step 1 the default
 # adaptive one at epsilon_fmm 3e-3.  (scene, extra -P values, bounds on
 # the median and the 99th percentile of |a - a_exact| / |a_exact| at step 0,
-# then at step 1).  Measured (median, 99th): plummer 5.3e-6, 7.8e-4 and
-# 6.2e-5, 3.8e-3; evrard 2.1e-5, 1.6e-4 and 7.9e-5, 4.4e-4; cold-collapse
+# then at step 1).  Measured (median, 99th): plummer 5.3e-6, 6.0e-4 and
+# 5.4e-5, 1.8e-3 (before the leaf walk of gravity_tasks.c: 7.8e-4 and
+# 3.8e-3 for the 99th percentiles); evrard 2.1e-5, 1.6e-4 and 7.9e-5, 4.4e-4; cold-collapse
 # 4.3e-5, 4.7e-4 and 1.0e-4, 7.3e-4; clustered-box 4.4e-5, 1.6e-4 and
 # 4.4e-5, 1.5e-4 (a 64^3 mesh for 16^3 particles: the tree's share is
 # small).  The bounds are about twice those, so that a real loss of

@@ -432,6 +432,54 @@ static void test_periodic(void) {
   free(g);
 }
 
+/* A sparse leaf beside a deep tree (a wide cloud of 40 gparts next to a
+ * dense clump of 6000): the leaf is far wider than the clump's cells, so
+ * its particles meet the clump's cells one by one (walk_leaf) and their
+ * errors stay those of single interactions.  Opening the clump's cells
+ * against the leaf instead gave ~200 M2L per leaf, each with the leaf's
+ * own extent in its error, all in the same direction: measured at
+ * epsilon_fmm 1e-3, the sparse particles' 99th percentile (the second
+ * largest of 40) was 1.0e-2 without the leaf walk, 5.7e-5 with it. */
+static void test_sparse_leaf(void) {
+  enum { CLUMP = 6000, SPARSE = 40, N = CLUMP + SPARSE };
+  struct gpart *g = malloc(N * sizeof *g);
+  const double clump_centre[3] = {-2.0, 0.0, 0.0}, origin[3] = {-4, -4, -4};
+  plummer(g, CLUMP, clump_centre, 0.1, 1.0, 0.002);
+  for (int i = CLUMP; i < N; i++) {
+    memset(&g[i], 0, sizeof g[i]);
+    g[i].x[0] = check_uniform(0.5, 3.5);
+    g[i].x[1] = check_uniform(-3.5, 3.5);
+    g[i].x[2] = check_uniform(-3.5, 3.5);
+    g[i].mass = (float)(1e-3 / SPARSE);
+    g[i].epsilon = 0.002f;
+    g[i].id = i;
+  }
+  struct tree t;
+  tree_build(&t, g, N, origin, 8.0, 2, 0, SPLIT_SIZE);
+  struct sph_error e;
+  if (gravity_tensors_alloc(&t.s, &e)) {
+    check_failures++;
+    return;
+  }
+  struct gravity_props gp = open_props(GRAVITY_MAC_GEOMETRIC, 0.5, 0.0);
+  force_loop(&gp, &t.s, 0); /* a_grav_prev for the adaptive loop */
+  gp = open_props(GRAVITY_MAC_ADAPTIVE, 0.5, 1e-3);
+  force_loop(&gp, &t.s, 0);
+  int sample[SPARSE], m = 0;
+  for (int i = 0; i < N; i++)
+    if (g[i].id >= CLUMP) sample[m++] = i;
+  /* each accepted interaction errs by less than 1e-3 of the leaf's
+   * smallest acceleration: with the errors of single interactions, the sum
+   * stays within that budget; summed over many, it does not */
+  const struct errors err = measure(g, N, sample, m, 1.0, 0.0, 0.0, 0.0);
+  check_below("sparse leaf by a clump, adaptive 1e-3: 99th pct rel |da|",
+              err.p99, 1e-3);
+  check_below("sparse leaf by a clump: |sum m a| / sum m|a|",
+              momentum_residual(g, N), 1e-6);
+  tree_free(&t);
+  free(g);
+}
+
 static void test_timestep(void) {
   const struct gravity_props gp = {.eta = 0.025};
   struct gpart g;
@@ -489,6 +537,7 @@ int main(int argc, char **argv) {
   test_plummer();
   test_partial_activity();
   test_periodic();
+  test_sparse_leaf();
   printf("%d failure(s)\n", check_failures);
   return check_status();
 }

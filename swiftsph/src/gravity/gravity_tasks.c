@@ -17,6 +17,7 @@
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "gravity/softening.h"
 
@@ -206,10 +207,97 @@ static int beyond_cut(const struct gravity_props *gp,
 
 static void walk_pair(const struct walk *w, struct cell *ci, struct cell *cj);
 
-/* Opens the larger cell by r_max (the one that can be split). */
+/* May a cell and each gpart of a leaf interact point by point (M2P and
+ * its reaction)?  The leaf's gparts as points without extent: the
+ * criterion of the pair at the nearest and at the farthest distance
+ * they can be from the cell's com (r -+ r_max: Newton's terms are largest
+ * at the first, the truncated kernel's Gaussian converges worst at the
+ * second, and between them neither is worse). */
+static int points_accept(const struct gravity_props *gp,
+                         const struct gravity_tensors *leaf,
+                         const struct gravity_tensors *ts, double r2) {
+  const double r = sqrt(r2), r_near = r - leaf->m.r_max;
+  if (r_near <= 0.0) return 0;
+  struct gravity_tensors points = *leaf;
+  points.m.r_max = 0.0;
+  for (int k = 1; k <= GRAVITY_ORDER; k++) points.m.power[k] = 0.0;
+  const double r_far = r + leaf->m.r_max;
+  return gravity_mac_accept(gp, &points, ts, r_near * r_near) &&
+         gravity_mac_accept(gp, &points, ts, r_far * r_far);
+}
+
+/* The leaf's gparts and S's multipole point by point: M2P onto the active
+ * gparts, their P2L onto S's field when S is active (S's positions plus
+ * s_shift are in the leaf's frame). */
+static void m2p_leaf(const struct walk *w, struct cell *leaf,
+                     struct gravity_tensors *ts, const double s_shift[3]) {
+  for (int i = 0; i < leaf->grav.count; i++) {
+    struct gpart *g = &leaf->grav.parts[i];
+    const int active = gpart_is_active(g, w->now);
+    if (!active && !ts->nr_active) continue;
+    double R[3], a[3], pot;
+    for (int k = 0; k < 3; k++) R[k] = g->x[k] - ts->m.com[k] - s_shift[k];
+    gravity_m2p_mutual(&ts->m, ts->nr_active ? &ts->l : NULL, g->mass, R,
+                       w->r_s, active ? a : NULL, &pot);
+    if (!active) continue;
+    for (int k = 0; k < 3; k++) g->a_grav[k] += (float)(w->gp->G * a[k]);
+    g->potential += (float)(w->gp->G * pot);
+  }
+}
+
+/* A leaf against the tree of S (S's positions plus s_shift in the leaf's
+ * frame): point by point where points_accept says so, P2P in S's leaves,
+ * S opened elsewhere. */
+static void walk_leaf(const struct walk *w, struct cell *leaf, struct cell *S,
+                      const double s_shift[3]) {
+  struct gravity_tensors *tl = leaf->grav.tensors, *ts = S->grav.tensors;
+  if (!S->grav.count || (!tl->nr_active && !ts->nr_active)) return;
+  double R[3];
+  const double r2 = separation(tl, ts, s_shift, R);
+  if (beyond_cut(w->gp, tl, ts, s_shift, r2)) return;
+  if (points_accept(w->gp, tl, ts, r2)) {
+    m2p_leaf(w, leaf, ts, s_shift);
+    return;
+  }
+  if (!S->split) {
+    gravity_p2p_pair(w->gp->G, w->r_s, w->r_cut, leaf->grav.parts,
+                     leaf->grav.count, S->grav.parts, S->grav.count, s_shift,
+                     w->now);
+    return;
+  }
+  for (int k = 0; k < 8; k++)
+    if (S->progeny[k]) walk_leaf(w, leaf, S->progeny[k], s_shift);
+}
+
+/* A leaf this many times wider (r_max) than the split cell it meets walks
+ * that cell's tree itself (walk_leaf).  Why: opening the other cell
+ * instead leaves every accepted M2L with the leaf's own extent in its
+ * error, about the same error for every piece of the other cell: a sparse
+ * leaf at the edge of a Plummer sphere (48 gparts, r_max 1.9) took 1,574
+ * M2L, each within the adaptive criterion's budget, whose errors added up
+ * to 1% of its particles' accelerations.  Point by point (M2P and its
+ * reaction), each piece's error is its own (Dehnen 2002's body-cell
+ * interactions).  Why 2: at 1 every leaf a little wider than its
+ * neighbour goes point by point, 1.5 times the instructions of 2 for the
+ * same 99th percentile on the benchmark's Plummer sphere; at 4 the
+ * percentile at epsilon_fmm 1e-3 was 2.8e-3 instead of 1.6e-3
+ * (docs/swiftsph/gravity.md). */
+#define GRAVITY_LEAF_WALK_RATIO 2.0
+
+/* Opens the larger cell by r_max, or, when that is a leaf much larger
+ * than the other, walks the other's tree with the leaf. */
 static void walk_open(const struct walk *w, struct cell *ci, struct cell *cj) {
-  const int open_i = ci->split && (!cj->split || ci->grav.tensors->m.r_max >=
-                                                     cj->grav.tensors->m.r_max);
+  const double rho_i = ci->grav.tensors->m.r_max, rho_j = cj->grav.tensors->m.r_max;
+  const double back[3] = {-w->shift[0], -w->shift[1], -w->shift[2]};
+  if (!ci->split && rho_i > GRAVITY_LEAF_WALK_RATIO * rho_j) {
+    walk_leaf(w, ci, cj, w->shift);
+    return;
+  }
+  if (!cj->split && rho_j > GRAVITY_LEAF_WALK_RATIO * rho_i) {
+    walk_leaf(w, cj, ci, back);
+    return;
+  }
+  const int open_i = ci->split && (!cj->split || rho_i >= rho_j);
   for (int k = 0; k < 8; k++) {
     struct cell *p = open_i ? ci->progeny[k] : cj->progeny[k];
     if (!p) continue;

@@ -306,14 +306,32 @@ void gravity_l2p(const struct gravity_local *l, const double y[3], double a[3],
   for (int k = 0; k < 3; k++) a[k] = out[k + 1];
 }
 
+void gravity_m2p_mutual(const struct gravity_multipole *cell_m,
+                        struct gravity_local *cell_l, double m,
+                        const double R[3], double r_s, double a[3],
+                        double *pot) {
+  double D[GRAVITY_NR_FIELD];
+  gravity_derivatives(R, r_s, D);
+  if (a) {
+    double Ms[GRAVITY_NR_MOMENTS], out[4];
+    signed_moments(cell_m, Ms);
+    contract(Ms, P, 1, D, P + 1, 1, out);
+    *pot = -out[0];
+    for (int k = 0; k < 3; k++) a[k] = out[k + 1];
+  }
+  if (cell_l) { /* D_n(-R) = (-1)^|n| D_n(R) */
+    int i = 0;
+    for (int n = 0; n <= P + 1; n++) {
+      const double sign = (n & 1) ? -m : m;
+      for (int j = 0; j < (n + 1) * (n + 2) / 2; j++, i++) D[i] *= sign;
+    }
+    local_add(cell_l, D);
+  }
+}
+
 void gravity_m2p(const struct gravity_multipole *m, const double R[3],
                  double r_s, double a[3], double *pot) {
-  double D[GRAVITY_NR_FIELD], Ms[GRAVITY_NR_MOMENTS], out[4];
-  gravity_derivatives(R, r_s, D);
-  signed_moments(m, Ms);
-  contract(Ms, P, 1, D, P + 1, 1, out);
-  *pot = -out[0];
-  for (int k = 0; k < 3; k++) a[k] = out[k + 1];
+  gravity_m2p_mutual(m, NULL, 0.0, R, r_s, a, pot);
 }
 
 /* sum_k binom(p, k) (P_sink^(k) / M_sink) P_src^(p-k): the sink's power

@@ -144,6 +144,16 @@ void gravity_l2p(const struct gravity_local *l, const double y[3], double a[3],
 void gravity_m2p(const struct gravity_multipole *m, const double R[3],
                  double r_s, double a[3], double *pot);
 
+/* M2P and its reaction: a point of mass m at R = x - com from the com of
+ * a cell gets the cell's field (a = grad psi, pot = -psi; a NULL: not
+ * computed), and the cell's local field about its com the point's
+ * (cell_l NULL: not added).  The two are the same (n, k) terms of one
+ * derivative tensor, so the forces they give cancel to rounding. */
+void gravity_m2p_mutual(const struct gravity_multipole *cell_m,
+                        struct gravity_local *cell_l, double m,
+                        const double R[3], double r_s, double a[3],
+                        double *pot);
+
 /* P2P within gparts[0..n): every pair once, both sides updated (momentum
  * is conserved to rounding); active gparts receive G times the acceleration
  * and potential, softened by softening.h with the larger support of the

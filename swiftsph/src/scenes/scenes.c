@@ -204,11 +204,16 @@ static const char *const high_mach_sod_defaults[] = {
  *   mesh their outskirts (cut at 10 a) and the box, so both and their
  *   hand-over are tested.  t_end 0.2 is ~10 internal crossing times of a
  *   clump and 0.4 of the background's free-fall time.
- * cold-collapse: ~32 800 particles fall in at t_ff = pi / (2 sqrt 2) =
- *   1.11 to a core of ~R N^(-1/3) = 0.03 (Aarseth, Lin & Papaloizou 1988);
+ * cold-collapse: ~4 100 particles fall in at t_ff = pi / (2 sqrt 2) =
+ *   1.11 to a core of ~R N^(-1/3) = 0.06 (Aarseth, Lin & Papaloizou 1988);
  *   epsilon = 0.01 lies below it, so the particles, not the softening, set
  *   the bounce.  t_end 3 = 2.7 t_ff covers fall, bounce and re-expansion;
- *   statistics every 0.002 resolve the bounce (~r_core / v_ff = 0.004). */
+ *   statistics every 0.002 resolve the bounce (~r_core / v_ff = 0.004).
+ *   Gravity:eta 5e-4, not SWIFT's 0.025: through the bounce the
+ *   acceleration criterion at 0.025 lets the total energy rise from -0.597
+ *   to -0.32 by t = 1.4 (SWIFT on the same IC file: to -3.4); 8e-4 keeps
+ *   it to 0.6%, 5e-4 to 0.3% (docs/swiftsph/gravity_scenes.md).  n = 16,
+ *   not 32: at these steps 32 would take hours on two cores. */
 static const char *const plummer_defaults[] = {
     "Scene:resolution", "40", "PhysicalConstants:G", "1",
     "Gravity:max_physical_DM_softening", "0.01",
@@ -229,8 +234,8 @@ static const char *const clustered_box_defaults[] = {
     "Snapshots:basename", "clustered_box", "Snapshots:delta_time", "0.05",
     "Statistics:delta_time", "0.005", "InitialConditions:periodic", "1", NULL};
 static const char *const cold_collapse_defaults[] = {
-    "Scene:resolution", "32", "PhysicalConstants:G", "1",
-    "Gravity:max_physical_DM_softening", "0.01",
+    "Scene:resolution", "16", "PhysicalConstants:G", "1",
+    "Gravity:max_physical_DM_softening", "0.01", "Gravity:eta", "5e-4",
     "TimeIntegration:time_end", "3", "TimeIntegration:dt_max", "1e-2",
     "Snapshots:basename", "cold_collapse", "Snapshots:delta_time", "0.1",
     "Statistics:delta_time", "0.002", "InitialConditions:periodic", "0", NULL};
