@@ -122,11 +122,12 @@ static const struct param_spec table[] = {
     {"Gravity:eta", PARAM_DOUBLE, "0.025", 1e-6, 10, NULL,
      "time step dt = sqrt(2 eta epsilon / |a|)"},
     /* The sweep's front at 1% (docs/results/gravity.md, Plummer 64,000
-     * all active, 2 threads): adaptive at 3e-3 takes 240 ms per step for a
-     * 99th-percentile error of 7.4e-3 (median 2.0e-4), geometric 0.7
-     * 262 ms for 6.9e-3, 0.8 179 ms but 1.04e-2; the clustered box gets
-     * 3.1e-4 (median 5.4e-5) with it.  theta_cr 0.5 is the first step's
-     * (geometric) criterion: 3.1e-3 there. */
+     * all active, one run on a loaded 2-vCPU machine, 2 threads): adaptive
+     * at 1e-2 took 440 ms per step for a 99th-percentile error of 6.9e-3,
+     * 3e-3 640 ms for 2.9e-3 (median 1.9e-4), geometric 0.7 766 ms for
+     * 6.9e-3.  3e-3, not 1e-2: the Plummer sphere's energy drifts by
+     * 1.3e-4 to t = 10 at 1e-2 (target 1e-4; docs/swiftsph/gravity.md).
+     * theta_cr 0.5 is the first step's (geometric) criterion. */
     {"Gravity:MAC", PARAM_STRING, "adaptive", ANY, "adaptive|geometric",
      "multipole acceptance: adaptive (Dehnen 2014) or geometric (theta_cr); "
      "the first step is always geometric"},
