@@ -10,6 +10,8 @@ Writes, each into its own folder of OUTDIR with its .xmf series:
   evrard/  the evrard scene at resolution 12 to t = 0.01 (gas with
            gravity in an open box: the cell grid starts at the particles'
            lower corner, not at 0)
+  SCENE/   every other built-in scene (OTHER_SCENES), at about the
+           smallest resolution the scene accepts, to t = 0.01
 Prints each folder's snapshots.  Exit status 1 when a run fails, 77
 without numpy and h5py (needed for the IC file).
 """
@@ -42,6 +44,24 @@ Gravity:
   max_physical_DM_softening: 0.01
   max_physical_baryon_softening: 0.01
 """
+
+
+# The other scenes and the resolution each needs at least (sod: its box
+# of 0.5 across needs 3 cells of the kernel's reach; kelvin-helmholtz: a
+# glass region more than twice the kernel's reach; clustered-box: 32
+# particles per clump).
+OTHER_SCENES = {
+    "uniform": ["Scene:resolution:12"],
+    "sod": ["Scene:resolution:32"],
+    "noh": ["Scene:resolution:12"],
+    "gresho": ["Scene:resolution:12"],
+    "kelvin-helmholtz": ["Scene:resolution:24"],
+    "square": ["Scene:resolution:12"],
+    "high-mach-sod": ["Scene:resolution:12"],
+    "plummer": ["Scene:resolution:12"],
+    "clustered-box": ["Scene:resolution:16", "Scene:clumps:4"],
+    "cold-collapse": ["Scene:resolution:12"],
+}
 
 
 def lattice(n, offset):
@@ -99,6 +119,11 @@ def main():
     ok = run(program, mixed, ["--hydro", "--self-gravity", "mixed.yml"]) and ok
     ok = run(program, os.path.join(out, "evrard"),
              ["--scene", "evrard", "-P", "Scene:resolution:12"] + short) and ok
+    for scene, values in OTHER_SCENES.items():
+        args = ["--scene", scene, "-P", "Snapshots:delta_time:0.005"] + short
+        for value in values:
+            args += ["-P", value]
+        ok = run(program, os.path.join(out, scene), args) and ok
     return 0 if ok else 1
 
 
