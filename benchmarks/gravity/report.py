@@ -137,14 +137,16 @@ def scene_report(name, sc, threads, png):
                   f"measured as the process time of one step with it minus the same with "
                   f"`--gravity-force-checks 1000000000000`, which checks no particle): "
                   f"{secs:.2f} s.")
-    est = [v for (c, s, t), m in sc["runs"].items() if c == "swift"
-           for v in m.get("direct_s_estimate", [])]
+    def swift_values(key):
+        return [v for (c, s, t), m in sc["runs"].items() if c == "swift"
+                for v in m.get(key, [])]
+
+    est = swift_values("direct_s_estimate")
     if est:
         md.append(f"SWIFT's own force check, scaled from its checked particles "
                   f"to all (median of {len(est)} runs at {t_max} thread"
                   f"{'s' if t_max > 1 else ''}): {med(est):.2f} s.")
-    agree = [v for (c, s, t), m in sc["runs"].items() if c == "swift"
-             for v in m.get("exact_agreement_p99", [])]
+    agree = swift_values("exact_agreement_p99")
     if agree:
         md.append(f"The two codes' exact forces (swiftsph's check and SWIFT's, for "
                   f"the same particles on step 1) differ by at most {max(agree):.1e} "

@@ -67,13 +67,18 @@ static void contract(const double *w, int w_max, int skip_dipole,
       }
 }
 
+/* out_n = f (-1)^|n| in_n for |n| <= order (graded; in == out allowed). */
+static void parity_scale(const double *in, int order, double f, double *out) {
+  int i = 0;
+  for (int n = 0; n <= order; n++) {
+    const double sign = (n & 1) ? -f : f;
+    for (int j = 0; j < (n + 1) * (n + 2) / 2; j++, i++) out[i] = sign * in[i];
+  }
+}
+
 /* (-1)^|k| M_k: the moments as seen from the other side. */
 static void signed_moments(const struct gravity_multipole *m, double *out) {
-  int i = 0;
-  for (int n = 0; n <= P; n++) {
-    const double sign = (n & 1) ? -1.0 : 1.0;
-    for (int j = 0; j < (n + 1) * (n + 2) / 2; j++, i++) out[i] = sign * m->M[i];
-  }
+  parity_scale(m->M, P, 1.0, out);
 }
 
 static void local_add(struct gravity_local *l, const double *field) {
@@ -319,12 +324,8 @@ void gravity_m2p_mutual(const struct gravity_multipole *cell_m,
     *pot = -out[0];
     for (int k = 0; k < 3; k++) a[k] = out[k + 1];
   }
-  if (cell_l) { /* D_n(-R) = (-1)^|n| D_n(R) */
-    int i = 0;
-    for (int n = 0; n <= P + 1; n++) {
-      const double sign = (n & 1) ? -m : m;
-      for (int j = 0; j < (n + 1) * (n + 2) / 2; j++, i++) D[i] *= sign;
-    }
+  if (cell_l) { /* the point's field: m D_n(-R) = m (-1)^|n| D_n(R) */
+    parity_scale(D, P + 1, m, D);
     local_add(cell_l, D);
   }
 }
