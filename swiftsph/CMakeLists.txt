@@ -20,10 +20,17 @@ set(SWIFTSPH_DEP_INCLUDES ${SWIFTSPH_DEP_INCLUDES} ${FFTW3_INCLUDE_DIRS} CACHE I
 set(SWIFTSPH_DEP_LIBRARIES ${SWIFTSPH_DEP_LIBRARIES} ${FFTW3_THREADS_LIBRARY}
     PkgConfig::FFTW3 CACHE INTERNAL "")
 
+# MPI: swiftsph is one program for one process and for many ranks
+# (domain/domain.h); it needs libquicksched's send/recv tasks.
+if(NOT MPI_C_FOUND OR NOT QSCHED_HAVE_MPI)
+  message(FATAL_ERROR "swiftsph needs MPI (Debian: libopenmpi-dev, which "
+                      "scripts/setup installs) and libquicksched built with it")
+endif()
+
 add_library(swiftsph_core STATIC src/error.c)
 target_include_directories(swiftsph_core PUBLIC src)
 target_link_libraries(swiftsph_core PUBLIC quicksched::quicksched PkgConfig::YAML
-                      ${HDF5_C_LIBRARIES} Threads::Threads m)
+                      ${HDF5_C_LIBRARIES} MPI::MPI_C Threads::Threads m)
 target_include_directories(swiftsph_core PUBLIC ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(swiftsph_core PUBLIC ${FFTW3_THREADS_LIBRARY} PkgConfig::FFTW3)
 target_compile_definitions(swiftsph_core PUBLIC ${HDF5_C_DEFINITIONS})
@@ -42,6 +49,6 @@ endif()
 # (src/io/build_info.h).
 set(SWIFTSPH_VERSION 0.1.0)
 
-foreach(module kernel hydro gravity params io space timeline engine scenes app)
+foreach(module kernel hydro gravity params io space domain timeline engine scenes app)
   include(src/${module}/sources.cmake OPTIONAL)
 endforeach()

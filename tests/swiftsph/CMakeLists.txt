@@ -6,6 +6,6 @@ function(sph_add_test name source)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 
-foreach(module kernel hydro gravity_math gravity_mesh gravity_checks params io space timeline engine scenes scenes_gravity app tools sanitized)
+foreach(module kernel hydro gravity_math gravity_mesh gravity_checks params io space domain timeline engine scenes scenes_gravity app tools sanitized)
   include(${module}.cmake OPTIONAL)
 endforeach()

@@ -460,8 +460,10 @@ static void check_code(hid_t file) {
   check_string(file, "Code", "CFLAGS", b->cflags);
   check_string(file, "Code", "Configuration options", b->configuration);
   check_string(file, "Code", "libquicksched version", qsched_version());
-  check_string(file, "Code", "MPI library", "Non-MPI version of swiftsph");
   char text[300];
+  CHECK_CONTAINS(read_string(file, "Code", "MPI library", text, sizeof text), "MPI");
+  CHECK_CONTAINS(read_string(file, "Code", "METIS library version", text, sizeof text),
+                 "5.");
   CHECK_CONTAINS(read_string(file, "Code", "FFTW library version", text, sizeof text),
                  "fftw-3");
   CHECK_CONTAINS(read_string(file, "Code", "HDF5 library version", text, sizeof text),

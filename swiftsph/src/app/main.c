@@ -4,9 +4,13 @@
  *
  * Everything the user gives is checked before the first step; a problem is
  * one line on stderr naming the option, key, file or value, and exit
- * status 1. */
+ * status 1.
+ *
+ * Under mpirun every rank runs this; a rank that fails prints its message
+ * and ends the whole run (MPI_Abort), so that no rank waits for it. */
 #define _POSIX_C_SOURCE 200809L /* getopt_long's declarations */
 #include <getopt.h>
+#include <mpi.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -128,7 +132,25 @@ static int parse_args(int argc, char **argv, struct app_options *o) {
   return 0;
 }
 
+/* MPI with threads that may all call it (libquicksched's send and
+ * receive tasks run on any thread); serialized calls are enough too. */
+static int start_mpi(int *argc, char ***argv) {
+  int provided = MPI_THREAD_SINGLE;
+  if (MPI_Init_thread(argc, argv, MPI_THREAD_MULTIPLE, &provided) != MPI_SUCCESS) {
+    fprintf(stderr, "swiftsph: MPI_Init_thread failed\n");
+    return -1;
+  }
+  return 0;
+}
+
+static int nr_ranks(void) {
+  int n = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &n);
+  return n;
+}
+
 int main(int argc, char **argv) {
+  if (start_mpi(&argc, &argv)) return 1;
   const char **overrides = calloc(argc, sizeof *overrides);
   long cores = sysconf(_SC_NPROCESSORS_ONLN);
   struct app_options o = {.threads = cores > 0 ? (int)cores : 1,
@@ -149,5 +171,10 @@ int main(int argc, char **argv) {
     app_free(&run);
   }
   free(overrides);
+  if (rc < 0 && nr_ranks() > 1) {
+    fflush(stderr);
+    MPI_Abort(MPI_COMM_WORLD, 1);
+  }
+  MPI_Finalize();
   return rc < 0 ? 1 : 0;
 }

@@ -171,6 +171,31 @@ static const struct param_spec table[] = {
     {"Scheduler:max_top_level_cells", PARAM_INT, "12", 3, 1024, NULL,
      "most top-level cells per side"},
 
+    /* SWIFT's domain decomposition keys, with SWIFT's defaults and
+     * meanings (docs/swiftsph/mpi.md); read on one rank too. */
+    {"DomainDecomposition:initial_type", PARAM_STRING, "edgememory", ANY,
+     "grid|region|memory|edgememory",
+     "first partition of the top cells over the MPI ranks: a block grid, or "
+     "METIS on the cell graph unweighted (region), weighted by particle "
+     "counts (memory), and with the pairs' counts on the edges too "
+     "(edgememory)"},
+    {"DomainDecomposition:initial_grid", PARAM_VEC3, "0, 0, 0", 0, 1 << 16,
+     NULL, "initial_type grid: ranks per axis (product = ranks; 0 0 0: "
+     "chosen)"},
+    {"DomainDecomposition:repartition_type", PARAM_STRING, "fullcosts", ANY,
+     "none|fullcosts|edgecosts|memory|timecosts",
+     "repartitioning with METIS when the ranks' loads differ: from the "
+     "measured task times on the cells and pairs (fullcosts), on the pairs "
+     "only (edgecosts), from particle counts (memory), or the cells' times "
+     "only (timecosts); none: keep the first partition"},
+    {"DomainDecomposition:trigger", PARAM_DOUBLE, "0.05", POSITIVE, NULL,
+     "below 1: repartition when (max - min) / mean of the ranks' task times "
+     "in a step exceeds it; 2 or more: every this many steps (either at a "
+     "step that updates minfrac of the particles)"},
+    {"DomainDecomposition:minfrac", PARAM_DOUBLE, "0.95", 0.5, 1, NULL,
+     "fraction of the particles a step must update for its task times to "
+     "decide and weigh a repartition (above 0.5)"},
+
     /* Restart files are not written yet: enable must be 0.  SWIFT's other
      * Restarts keys are accepted so that its parameter files read here, and
      * have no effect while enable is 0. */

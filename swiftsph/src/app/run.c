@@ -256,10 +256,65 @@ static int gravity_setup(const struct app_options *o, struct app_run *run,
   return 0;
 }
 
+static int choice_index(const char *choices, const char *value) {
+  int index = 0;
+  for (const char *c = choices; *c; index++) {
+    size_t len = strcspn(c, "|");
+    if (strlen(value) == len && strncmp(c, value, len) == 0) return index;
+    c += len + (c[len] == '|');
+  }
+  return -1;
+}
+
+/* The DomainDecomposition: keys (read on one rank too: bad values are
+ * refused wherever the run is), SWIFT's checks included. */
+static int domain_from_params(const struct params *p, struct domain *d,
+                              struct sph_error *e) {
+  d->initial = choice_index("grid|region|memory|edgememory",
+                            params_string(p, "DomainDecomposition:initial_type"));
+  d->repartition =
+      choice_index("none|fullcosts|edgecosts|memory|timecosts",
+                   params_string(p, "DomainDecomposition:repartition_type"));
+  d->trigger = params_double(p, "DomainDecomposition:trigger");
+  d->minfrac = params_double(p, "DomainDecomposition:minfrac");
+  double grid[3];
+  params_vec3(p, "DomainDecomposition:initial_grid", grid);
+  if (d->trigger >= 1 && d->trigger < 2)
+    return sph_fail(e, "DomainDecomposition:trigger: %g is neither a load "
+                       "difference below 1 nor a number of steps of 2 or more",
+                    d->trigger);
+  if (d->minfrac <= 0.5)
+    return sph_fail(e, "DomainDecomposition:minfrac: %g must be above 0.5",
+                    d->minfrac);
+  for (int k = 0; k < 3; k++) {
+    d->initial_grid[k] = (int)grid[k];
+    if (grid[k] != d->initial_grid[k])
+      return sph_fail(e, "DomainDecomposition:initial_grid: %g is not a whole "
+                         "number of ranks", grid[k]);
+  }
+  const int given = d->initial_grid[0] || d->initial_grid[1] || d->initial_grid[2];
+  if (given && (long long)d->initial_grid[0] * d->initial_grid[1] *
+                       d->initial_grid[2] != d->nr_ranks)
+    return sph_fail(e, "DomainDecomposition:initial_grid: %d x %d x %d is not "
+                       "the %d ranks of the run", d->initial_grid[0],
+                    d->initial_grid[1], d->initial_grid[2], d->nr_ranks);
+  return 0;
+}
+
+/* Of the particles every rank made alike, this rank's share: the first
+ * rebuild sends each to the owner of its cell (domain/exchange.c). */
+static void keep_share(const struct domain *d, struct space *s) {
+  size_t first, count;
+  domain_share(d, s->nr_parts, &first, &count);
+  if (count) memmove(s->parts, s->parts + first, count * sizeof *s->parts);
+  s->nr_parts = count;
+}
+
 int app_make_particles(const struct app_options *o, struct app_run *run,
                        struct sph_error *e) {
   struct engine *en = &run->engine;
   const struct params *p = run->params;
+  if (domain_init(&en->dom, e) || domain_from_params(p, &en->dom, e)) return -1;
   if (params_bool(p, "Restarts:enable"))
     return sph_fail(e, "Restarts:enable: restart files are not implemented "
                        "yet (set it to 0)");
@@ -268,6 +323,13 @@ int app_make_particles(const struct app_options *o, struct app_run *run,
   if (app_hydro_props(p, &run->units, &en->hydro, e) || time_from_params(run, e))
     return -1;
   if (choose_physics(o, en, e)) return -1;
+  if (en->with_gravity && en->dom.nr_ranks > 1)
+    return sph_fail(e, "self-gravity on %d MPI ranks: not implemented yet "
+                       "(hydrodynamics runs on several ranks; run gravity on one)",
+                    en->dom.nr_ranks);
+  if (o->write_ics && en->dom.nr_ranks > 1)
+    return sph_fail(e, "--write-ics: run it on one rank (it writes the "
+                       "particles and stops)");
   en->nr_threads = o->threads;
   struct space *s = &en->space;
   s->periodic = params_bool(p, "InitialConditions:periodic");
@@ -281,6 +343,7 @@ int app_make_particles(const struct app_options *o, struct app_run *run,
                     o->scene);
   if (o->scene ? particles_from_scene(o, run, e) : particles_from_file(run, e))
     return -1;
+  keep_share(&en->dom, s);
   s->xparts = s->nr_parts ? calloc(s->nr_parts, sizeof *s->xparts) : NULL;
   if (s->nr_parts && !s->xparts)
     return sph_fail(e, "out of memory for the particles");
@@ -307,19 +370,44 @@ static int write_parameter_files(const struct params *p, struct sph_error *e) {
   return params_write_unused(p, "unused_parameters.yml", e);
 }
 
+static void count_cell(struct cell *c, void *ctx) {
+  (void)c;
+  ++*(long long *)ctx;
+}
+
+/* The cells of this rank's top cells and their trees (a rank also holds
+ * the trees of the foreign cells next to its own): summed over the ranks,
+ * every cell once. */
+static long long local_cells(struct space *s) {
+  long long n = 0;
+  for (int t = 0; t < s->nr_top; t++)
+    if (s->top[t].local) cell_visit(&s->top[t], count_cell, &n);
+  return n;
+}
+
 int app_run_steps(const struct app_options *o, struct app_run *run,
                   struct sph_error *e) {
   struct engine *en = &run->engine;
-  printf("[swiftsph] %zu gas particles, %zu gravity particles, %d top-level "
-         "cells (%d x %d x %d), %d cells, %d threads\n",
-         en->space.nr_parts, en->space.nr_gparts, en->space.nr_top,
-         en->space.cdim[0],
-         en->space.cdim[1], en->space.cdim[2], en->space.nr_cells,
-         en->nr_threads);
+  long long counts[3] = {(long long)en->space.nr_parts,
+                         (long long)en->space.nr_gparts, local_cells(&en->space)};
+  if (domain_sum_llongs(&en->dom, counts, 3))
+    return sph_fail(e, "MPI: cannot sum the particle counts");
+  if (en->dom.rank == 0) {
+    char ranks[64] = "";
+    if (en->dom.nr_ranks > 1)
+      snprintf(ranks, sizeof ranks, "%d ranks, ", en->dom.nr_ranks);
+    printf("[swiftsph] %lld gas particles, %lld gravity particles, %d top-level "
+           "cells (%d x %d x %d), %lld cells, %s%d thread%s%s\n",
+           counts[0], counts[1], en->space.nr_top, en->space.cdim[0],
+           en->space.cdim[1], en->space.cdim[2], counts[2], ranks,
+           en->nr_threads, en->nr_threads == 1 ? "" : "s",
+           en->dom.nr_ranks > 1 ? " each" : "");
+  }
   int rc;
   do {
     rc = engine_step(en, e);
-    if (rc >= 0 && en->step == 1 && write_parameter_files(run->params, e))
+    if (rc >= 0 && en->step == 1 && en->dom.rank == 0 &&
+        write_parameter_files(run->params, e))
       return -1;
   } while (rc == 1 && (o->max_steps < 0 || en->step < o->max_steps));
   if (rc < 0) return -1;
@@ -328,7 +416,14 @@ int app_run_steps(const struct app_options *o, struct app_run *run,
       app_write_snapshot(en, en->next_snapshot++, en->tl.time_end, e))
     return -1;
   double wall = outputs_wall_clock() - en->wall_start;
-  printf("[swiftsph] %lld steps, %.3f s wall-clock\n", en->step, wall);
+  long long migrated = en->dom.migrated;
+  if (domain_sum_llongs(&en->dom, &migrated, 1))
+    return sph_fail(e, "MPI: cannot sum the particle moves");
+  if (en->dom.rank == 0 && en->dom.nr_ranks > 1)
+    printf("[swiftsph] %lld particles changed rank at %d rebuilds\n", migrated,
+           en->dom.distributions - 1);
+  if (en->dom.rank == 0)
+    printf("[swiftsph] %lld steps, %.3f s wall-clock\n", en->step, wall);
   return 0;
 }
 

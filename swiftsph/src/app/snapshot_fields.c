@@ -583,13 +583,42 @@ static int write_series(struct engine *e, int last, struct sph_error *err) {
   return rc;
 }
 
-int app_write_snapshot(struct engine *e, int index, double time, struct sph_error *err) {
+static int write_snapshot_here(struct engine *e, int index, double time,
+                               struct sph_error *err) {
   const struct app_run *run = e->run_info;
   char name[NAME], path[sizeof run->snapshot_dir + NAME];
   snapshot_name(e, index, 0, name, sizeof name);
   snprintf(path, sizeof path, "%s/%s", run->snapshot_dir, name);
   if (write_particles(e, path, time, 0, err) < 0) return -1;
   return write_series(e, index, err);
+}
+
+/* On several ranks the snapshot is one file, written by rank 0 from every
+ * rank's particles (domain_gather): rank 0 holds them all while it
+ * writes. */
+int app_write_snapshot(struct engine *e, int index, double time, struct sph_error *err) {
+  struct space *s = &e->space;
+  if (e->dom.nr_ranks == 1) return write_snapshot_here(e, index, time, err);
+  struct part *parts;
+  struct xpart *xparts;
+  size_t n;
+  if (domain_gather(&e->dom, s, &parts, &xparts, &n, err)) return -1;
+  int rc = 0;
+  if (e->dom.rank == 0) {
+    struct part *own = s->parts;
+    struct xpart *own_x = s->xparts;
+    const size_t own_n = s->nr_parts;
+    s->parts = parts;
+    s->xparts = xparts;
+    s->nr_parts = n;
+    rc = write_snapshot_here(e, index, time, err);
+    s->parts = own;
+    s->xparts = own_x;
+    s->nr_parts = own_n;
+  }
+  free(parts);
+  free(xparts);
+  return domain_agree(&e->dom, rc, err);
 }
 
 int app_write_ics(struct engine *e, const char *path, struct sph_error *err) {

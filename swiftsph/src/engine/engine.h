@@ -12,6 +12,7 @@
 #include <stdio.h>
 
 #include "error.h"
+#include "domain/domain.h"
 #include "gravity/gravity_props.h"
 #include "hydro/ghost.h"
 #include "hydro/hydro_props.h"
@@ -33,6 +34,7 @@ struct engine_outputs {
 
 struct engine {
   struct space space;
+  struct domain dom;        /* the MPI ranks and who owns which top cell */
   struct hydro_props hydro;
   struct gravity_props grav;
   struct pm_mesh *mesh;     /* periodic self-gravity's long range, or NULL */
@@ -92,7 +94,7 @@ int engine_step(struct engine *e, struct sph_error *err);
  * drifts since the last sort and since the rebuild, and its h_max. */
 void engine_drift_top(struct engine *e, struct cell *T, integertime_t ti);
 
-/* Predicts every particle to ti (for outputs). */
+/* Predicts every particle of this rank to ti (for outputs). */
 void engine_drift_all(struct engine *e, integertime_t ti);
 
 void engine_free(struct engine *e);

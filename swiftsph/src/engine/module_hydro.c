@@ -18,7 +18,10 @@
  *   cells becomes the pairs of their touching children.
  * A step holds the interactions with an active cell, the ghost of active
  * top cells, and the sort and limiter of the top cells an active one
- * touches. */
+ * touches.  On several ranks, only the interactions with a local cell: a
+ * foreign top cell next to a local one holds copies of its owner's
+ * particles, which it sorts but neither ghosts nor limits (its owner does,
+ * and sends the densities: domain/proxy.c). */
 #include <stdlib.h>
 #include <string.h>
 
@@ -78,7 +81,8 @@ static int add_self(struct engine *e, struct cell *c) {
 static int add_pair(struct engine *e, struct cell *ci, struct cell *cj,
                     int sid, const double shift[3]) {
   const integertime_t now = e->ti_current;
-  if (!cell_is_active_hydro(ci, now) && !cell_is_active_hydro(cj, now)) return 0;
+  if (!cell_may_be_active_hydro(ci, now) && !cell_may_be_active_hydro(cj, now))
+    return 0;
   qsched_task_t d = graph_add_task(e, TASK_DENSITY_PAIR, ci, cj, sid, shift);
   qsched_task_t f = graph_add_task(e, TASK_FORCE_PAIR, ci, cj, sid, shift);
   if (d < 0 || f < 0) return -1;
@@ -140,9 +144,11 @@ static int make_selfs(struct engine *e, const struct interactions *in,
 }
 
 /* Whether a top cell's (or pair of top cells') interactions are visited:
- * all of them when marking, those with an active cell for a step. */
+ * those with a local cell, all of them when marking, those with an active
+ * cell for a step. */
 static int visited(const struct engine *e, int all, const struct cell *a,
                    const struct cell *b) {
+  if (!a->local && !(b && b->local)) return 0;
   return all || cell_is_active_hydro(a, e->ti_current) ||
          (b && cell_is_active_hydro(b, e->ti_current));
 }
@@ -211,19 +217,23 @@ static int prepare_cells(struct engine *e, struct sph_error *err) {
   return 0;
 }
 
-/* touched[t]: top cell t has active gas or is next to a cell that has. */
+/* touched[t]: top cell t has active gas or is next to a cell that has,
+ * and one of the two is local (foreign cells interact with local ones
+ * only); a foreign cell without gas here has no copy to touch. */
 static void mark_touched(const struct engine *e, char *touched) {
   const struct space *s = &e->space;
   for (int i = 0; i < s->cdim[0]; i++)
     for (int j = 0; j < s->cdim[1]; j++)
       for (int k = 0; k < s->cdim[2]; k++) {
-        if (!cell_is_active_hydro(space_top_cell(s, i, j, k), e->ti_current))
-          continue;
+        const struct cell *a = space_top_cell(s, i, j, k);
+        if (!cell_is_active_hydro(a, e->ti_current)) continue;
         for (int o = 0; o < 27; o++) {
           int off[3] = {o / 9 - 1, (o / 3) % 3 - 1, o % 3 - 1};
           double shift[3];
           struct cell *n = space_top_neighbour(s, i, j, k, off, shift);
-          if (n) touched[n - s->top] = 1;
+          if (!n || !(n->local || (a->local && n->hydro.count))) continue;
+          touched[n - s->top] = 1;
+          if (n->hydro.count) touched[a - s->top] = 1;
         }
       }
 }
@@ -247,12 +257,12 @@ static int add_resources(struct engine *e, struct cell *T, int owner) {
  * end_force task gathers the forces of T instead. */
 static int add_cell_tasks(struct engine *e, struct cell *T, int touched,
                           struct module_ends *ends) {
-  const int active = cell_is_active_hydro(T, e->ti_current);
+  const int active = T->local && cell_is_active_hydro(T, e->ti_current);
   const int end_type = e->hydro.limiter ? TASK_LIMITER : TASK_HYDRO_END_FORCE;
   if (graph_add_cell_task(e, touched, TASK_SORT, T, &T->hydro.t_sort) ||
       graph_add_cell_task(e, active, TASK_GHOST, T, &T->hydro.t_ghost) ||
-      graph_add_cell_task(e, touched && (e->hydro.limiter || active), end_type,
-                          T, &T->hydro.t_limiter))
+      graph_add_cell_task(e, T->local && touched && (e->hydro.limiter || active),
+                          end_type, T, &T->hydro.t_limiter))
     return -1;
   ends->entry[0] = T->hydro.t_sort;
   ends->exit[0] = T->hydro.t_limiter;
@@ -298,6 +308,7 @@ void hydro_task_ghost(struct engine *e, const struct task_args *a) {
   struct ghost_stats st = {0, 0, 0};
   ghost_run(&e->hydro, &e->space, a->ci, e->ti_current, e->tl.time_base,
             e->dx_max_at_start, &st);
+  domain_pack_rho(e, a->ci);
   while (atomic_flag_test_and_set(&e->ghost_lock)) {
   }
   e->ghost.redone += st.redone;

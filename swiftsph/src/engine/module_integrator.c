@@ -63,7 +63,7 @@ void engine_drift_top(struct engine *e, struct cell *T, integertime_t ti) {
 
 void engine_drift_all(struct engine *e, integertime_t ti) {
   for (int i = 0; i < e->space.nr_top; i++)
-    engine_drift_top(e, &e->space.top[i], ti);
+    if (e->space.top[i].local) engine_drift_top(e, &e->space.top[i], ti);
 }
 
 void integrator_drift(struct engine *e, const struct task_args *a) {
@@ -72,6 +72,7 @@ void integrator_drift(struct engine *e, const struct task_args *a) {
   for (int i = 0; i < T->hydro.count; i++)
     if (T->hydro.parts[i].ti_end == e->ti_current)
       hydro_init_density(&T->hydro.parts[i]);
+  domain_pack_xv(e, T);
 }
 
 void integrator_kick_gas(struct engine *e, struct part *p, struct xpart *xp,

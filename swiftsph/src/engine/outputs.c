@@ -48,9 +48,10 @@ static void write_run_description(FILE *f, const struct engine *e) {
   fprintf(f, "# Host: %s\n# Branch: %s\n# Revision: %s\n"
              "# Compiler: %s, Version: %s\n"
              "# Code: swiftsph %s (libquicksched %s)\n"
-             "# Number of threads: %d\n# Number of MPI ranks: 1\n",
+             "# Number of threads: %d\n# Number of MPI ranks: %d\n",
           host, b->git_branch, b->git_revision, b->compiler_name,
-          b->compiler_version, b->version, qsched_version(), e->nr_threads);
+          b->compiler_version, b->version, qsched_version(), e->nr_threads,
+          e->dom.nr_ranks);
   if (e->with_hydro)
     fprintf(f, "# Hydrodynamic scheme: %s\n# Hydrodynamic kernel: %s\n"
                "# No. of neighbours: %.2f\n# Eta: %f\n",
@@ -74,6 +75,7 @@ static void write_timesteps_header(FILE *f, const struct engine *e) {
 
 int outputs_open(struct engine *e, const struct unit_system *units,
                  struct sph_error *err) {
+  if (e->dom.rank != 0) return 0; /* the files of the whole run: rank 0's */
   e->timesteps = open_in(e, "timesteps.txt", err);
   if (!e->timesteps) return -1;
   write_timesteps_header(e->timesteps, e);
@@ -93,7 +95,7 @@ void outputs_close(struct engine *e) {
 static void write_statistics(struct engine *e, double time) {
   struct conserved c;
   statistics_conserved(e, &c);
-  statistics_write_line(e->statistics, e->step, time, &c);
+  if (e->statistics) statistics_write_line(e->statistics, e->step, time, &c);
   e->step_props |= STEP_PROP_STATISTICS;
 }
 
@@ -123,20 +125,22 @@ static void step_line(struct engine *e, double wall_ms, double dead_ms) {
   long long g_updates = atomic_load(&e->g_updates);
   const char *fmt = "  %6lld %14e %12.7f %12.7f %14e %4d %4d %12lld %12lld "
                     "%12lld %12lld %12lld %21.3f %6u %17.3f\n";
+  const unsigned props = e->step_props;
+  e->step_props = 0;
+  if (!e->timesteps) return; /* not rank 0 */
   /* no stars, sinks or black holes: their updates are 0 */
   printf(fmt, e->step, t, 1.0, 0.0, dt, lo, hi, updates, g_updates, 0LL, 0LL,
-         0LL, wall_ms, e->step_props, dead_ms);
+         0LL, wall_ms, props, dead_ms);
   fprintf(e->timesteps, fmt, e->step, t, 1.0, 0.0, dt, lo, hi, updates,
-          g_updates, 0LL, 0LL, 0LL, wall_ms, e->step_props, dead_ms);
+          g_updates, 0LL, 0LL, 0LL, wall_ms, props, dead_ms);
   fflush(e->timesteps);
-  e->step_props = 0;
 }
 
 static void progress(struct engine *e, double t) {
   double done = (t - e->tl.time_begin) / (e->tl.time_end - e->tl.time_begin);
   double elapsed = outputs_wall_clock() - e->wall_start;
   /* a line every 10 s, once the run has taken 10 s */
-  if (done <= 0 || elapsed < e->out.last_progress + 10) return;
+  if (done <= 0 || elapsed < e->out.last_progress + 10 || e->dom.rank != 0) return;
   e->out.last_progress = elapsed;
   fprintf(stderr, "[swiftsph] t=%g (%.1f%%), %.0f s elapsed, ETA %.0f s\n", t,
           100 * done, elapsed, elapsed * (1 - done) / done);
@@ -153,16 +157,27 @@ static int write_task_types(const struct engine *e, struct sph_error *err) {
   return fclose(f) == 0 ? 0 : sph_fail(err, "%s: write failed", path);
 }
 
+/* Each rank writes its own files, SWIFT's way: task_dump-step%d.dat on one
+ * rank, task_dump_MPI-step%d.rank%d.dat (%d the rank) on several. */
+static void dump_name(const struct engine *e, const char *what, const char *ext,
+                      char *path, size_t size) {
+  if (e->dom.nr_ranks == 1)
+    snprintf(path, size, "%s/%s-step%lld.%s", e->out.dir, what, e->step, ext);
+  else
+    snprintf(path, size, "%s/%s_MPI-step%lld.rank%d.%s", e->out.dir, what,
+             e->step, e->dom.rank, ext);
+}
+
 static int task_dump(struct engine *e, struct sph_error *err) {
-  if (e->step == 0 && write_task_types(e, err)) return -1;
+  if (e->step == 0 && e->dom.rank == 0 && write_task_types(e, err)) return -1;
   char path[1100];
-  snprintf(path, sizeof path, "%s/task_dump-step%lld.dat", e->out.dir, e->step);
+  dump_name(e, "task_dump", "dat", path, sizeof path);
   int rc = qsched_write_timings(e->sched, path);
   if (rc != QSCHED_OK)
     return sph_fail(err, "%s: %s", path, qsched_strerror(rc));
   /* the graph itself, with each task's cost (its time at the previous
    * step, ns), for the scheduler suite's scaling model */
-  snprintf(path, sizeof path, "%s/task_graph-step%lld.txt", e->out.dir, e->step);
+  dump_name(e, "task_graph", "txt", path, sizeof path);
   rc = qsched_write_graph(e->sched, path);
   if (rc != QSCHED_OK)
     return sph_fail(err, "%s: %s", path, qsched_strerror(rc));

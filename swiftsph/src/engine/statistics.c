@@ -60,7 +60,10 @@ void statistics_conserved(const struct engine *e, struct conserved *c) {
     c->internal += p->mass * p->u;
     if (p->rho > 0) c->entropy += p->mass * gm1 * p->u / pow(p->rho, gm1);
   }
-  for (int t = 0; t < s->nr_top; t++) add_dark_matter(e, &s->top[t], c);
+  for (int t = 0; t < s->nr_top; t++)
+    if (s->top[t].local) add_dark_matter(e, &s->top[t], c);
+  /* every member is a double: the ranks' totals add up member by member */
+  domain_sum_doubles(&e->dom, (double *)c, (int)(sizeof *c / sizeof(double)));
   if (c->mass > 0)
     for (int k = 0; k < 3; k++) c->com[k] /= c->mass;
 }

@@ -15,7 +15,8 @@ struct conserved {
   double com[3], momentum[3], angular_momentum[3];
 };
 
-/* Totals over all particles (gas and dark matter) at their predicted
+/* Totals over all particles (gas and dark matter, of every rank:
+ * collective) at their predicted
  * state; the potential energy is half the sum of m phi over the gparts,
  * each phi from the particle's last force step; the entropy is the gas's
  * sum of m P / rho^gamma. */

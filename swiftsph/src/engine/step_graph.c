@@ -79,10 +79,13 @@ int step_graph_prepare_cells(struct engine *e, struct sph_error *err) {
 }
 
 /* The integrator's chain of T and every enabled module's tasks on T,
- * wired between its drift and kick2. */
+ * wired between its drift and kick2.  A foreign top cell's drift is the
+ * arrival of its particles from their owner (domain/proxy.c). */
 static int add_cell_tasks(struct engine *e, struct cell *T, int touched) {
   const int active = cell_is_active(T, e->ti_current);
-  if (graph_add_cell_task(e, touched, TASK_DRIFT, T, &T->t_drift) ||
+  if (!T->local) {
+    if (domain_add_foreign_cell_tasks(e, T, touched)) return -1;
+  } else if (graph_add_cell_task(e, touched, TASK_DRIFT, T, &T->t_drift) ||
       graph_add_cell_task(e, active, TASK_KICK2, T, &T->t_kick2) ||
       graph_add_cell_task(e, active, TASK_TIMESTEP, T, &T->t_timestep) ||
       graph_add_cell_task(e, active, TASK_KICK1, T, &T->t_kick1) ||
@@ -125,6 +128,7 @@ int step_graph_build(struct engine *e, struct sph_error *err) {
     if (!rc) rc = add_cell_tasks(e, &s->top[t], touched[t]);
   }
   free(touched);
+  if (!rc) rc = domain_add_comm_tasks(e);
   for (int m = 0; m < MODULE_COUNT && !rc; m++)
     if (modules[m]->enabled(e)) rc = modules[m]->add_interactions(e);
   return rc ? sph_fail(err, "cannot build the task graph (out of memory)") : 0;

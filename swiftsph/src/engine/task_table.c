@@ -6,6 +6,7 @@
  * after one step. */
 #include "engine/task_types.h"
 
+#include "domain/domain.h"
 #include "engine/physics_module.h"
 #include "space/cell.h"
 
@@ -81,6 +82,10 @@ static const struct task_type_info table[TASK_TYPE_COUNT] = {
                         per_particle},
     [TASK_GRAV_DOWN] = {"grav_down", TASK_SCOPE_CELL, gravity_task_down,
                         per_particle},
+    [TASK_UNPACK_XV] = {"unpack_xv", TASK_SCOPE_COMM, domain_task_unpack_xv,
+                        per_particle},
+    [TASK_UNPACK_RHO] = {"unpack_rho", TASK_SCOPE_COMM, domain_task_unpack_rho,
+                         per_particle},
 };
 
 const struct task_type_info *task_type(int type) { return &table[type]; }

@@ -39,6 +39,10 @@ enum task_type {
   TASK_GRAV_LONG_RANGE,
   TASK_GRAV_MESH,
   TASK_GRAV_DOWN,
+  /* MPI: a foreign cell's particles (after its owner's drift) and its
+   * densities (after its owner's ghost) made usable on this rank */
+  TASK_UNPACK_XV,
+  TASK_UNPACK_RHO,
   TASK_TYPE_COUNT
 };
 

@@ -13,6 +13,8 @@
 #include "io/build_info.h"
 
 #include <fftw3.h>
+#include <metis.h>
+#include <mpi.h>
 #include <quicksched.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -148,8 +150,16 @@ static void write_units_group(struct h5_status *s, hid_t file, const char *name,
   H5Gclose(group);
 }
 
-/* The libraries linked in, in SWIFT's names.  swiftsph runs on one rank:
- * libquicksched may be built with MPI, but swiftsph makes no MPI call. */
+/* The first line of MPI_Get_library_version, as SWIFT writes it. */
+static void mpi_library(char *text, size_t size) {
+  char version[MPI_MAX_LIBRARY_VERSION_STRING];
+  int length = 0;
+  MPI_Get_library_version(version, &length);
+  version[strcspn(version, "\n")] = '\0';
+  snprintf(text, size, "%s", version);
+}
+
+/* The libraries linked in, in SWIFT's names. */
 static void write_libraries(struct h5_status *s, hid_t code) {
   unsigned major = 0, minor = 0, release = 0;
   H5get_libversion(&major, &minor, &release);
@@ -158,7 +168,12 @@ static void write_libraries(struct h5_status *s, hid_t code) {
   h5u_write_string(s, code, "HDF5 library version", hdf5_version);
   h5u_write_string(s, code, "FFTW library version", fftw_version);
   h5u_write_string(s, code, "libquicksched version", qsched_version());
-  h5u_write_string(s, code, "MPI library", "Non-MPI version of swiftsph");
+  char text[MPI_MAX_LIBRARY_VERSION_STRING];
+  mpi_library(text, sizeof text);
+  h5u_write_string(s, code, "MPI library", text);
+  snprintf(text, sizeof text, "%d.%d.%d", METIS_VER_MAJOR, METIS_VER_MINOR,
+           METIS_VER_SUBMINOR);
+  h5u_write_string(s, code, "METIS library version", text);
 }
 
 /* swiftsimio refuses a file whose Code/Code is not "SWIFT", and SWIFT's

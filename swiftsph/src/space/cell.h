@@ -74,6 +74,10 @@ struct cell {
 
   integertime_t ti_end_min;  /* earliest step end of its particles (gas and
                                 gravity) */
+  int owner;       /* top cells: the MPI rank that owns the particles */
+  int local;       /* top cells: owned by this rank; a foreign top cell
+                      holds copies of its owner's particles when it is
+                      next to a local one (domain/domain.h), or none */
   integertime_t ti_drift;    /* top cells: time the particles are at */
   float dx_max;              /* top cells: largest drift since rebuild */
 
@@ -94,6 +98,16 @@ static inline int cell_is_active_hydro(const struct cell *c, integertime_t now) 
 static inline int cell_is_active_gravity(const struct cell *c,
                                          integertime_t now) {
   return c->grav.ti_end_min == now;
+}
+
+/* Whether c may have active gas when a step's graph is built.  A local
+ * cell knows; the cells below a foreign top cell hold the step ends of the
+ * particles last received, which may be old, so they follow their top
+ * cell's, which the ranks share every step: a task too many finds no
+ * active particle and does nothing. */
+static inline int cell_may_be_active_hydro(const struct cell *c,
+                                           integertime_t now) {
+  return cell_is_active_hydro(c->top->local ? c : c->top, now);
 }
 
 /* The sorted entries of direction sid (which must be in c->sort_mask). */

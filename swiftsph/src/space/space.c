@@ -17,6 +17,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "domain/domain.h"
+
 #define MAX_DEPTH 24
 #define CELL_BLOCK 512
 
@@ -54,6 +56,11 @@ void space_free_cells(struct space *s) {
     s->blocks = next;
   }
   s->nr_cells = 0;
+  free(s->foreign_parts);
+  free(s->foreign_xparts);
+  s->foreign_parts = NULL;
+  s->foreign_xparts = NULL;
+  s->nr_foreign = 0;
 }
 
 void cell_visit(struct cell *c, void (*fn)(struct cell *, void *), void *ctx) {
@@ -99,20 +106,22 @@ static void extend_bounds(const double *x, double lo[3], double hi[3]) {
   }
 }
 
-static void wrap_or_bound(struct space *s) {
+static int wrap_or_bound(struct space *s, const struct domain *dom) {
   if (s->periodic) {
     for (size_t p = 0; p < s->nr_parts; p++) space_wrap_position(s, s->parts[p].x);
     for (size_t g = 0; g < s->nr_gparts; g++) space_wrap_position(s, s->gparts[g].x);
-    return;
+    return 0;
   }
   double lo[3] = {DBL_MAX, DBL_MAX, DBL_MAX}, hi[3] = {-DBL_MAX, -DBL_MAX, -DBL_MAX};
   for (size_t p = 0; p < s->nr_parts; p++) extend_bounds(s->parts[p].x, lo, hi);
   for (size_t g = 0; g < s->nr_gparts; g++) extend_bounds(s->gparts[g].x, lo, hi);
+  if (domain_min_doubles(dom, lo, 3) || domain_max_doubles(dom, hi, 3)) return -1;
   for (int d = 0; d < 3; d++) {
     double extent = fmax(hi[d] - lo[d], 1e-10 * (fabs(lo[d]) + 1));
     s->origin[d] = lo[d] - 1e-6 * extent;
     s->dim[d] = extent * (1 + 2e-6);
   }
+  return 0;
 }
 
 static float max_h(const struct part *p, size_t n) {
@@ -124,17 +133,23 @@ static float max_h(const struct part *p, size_t n) {
 /* The most top cells per side gravity wants: about
  * SPACE_GRAVITY_TOP_PARTICLES gparts per top cell (see space.h), at least
  * the periodic minimum; no limit without gravity. */
-static double gravity_top_cells(const struct space *s) {
-  if (!s->nr_gparts) return HUGE_VAL;
-  double n = floor(cbrt((double)s->nr_gparts / SPACE_GRAVITY_TOP_PARTICLES));
-  return fmax(n, s->periodic ? SPACE_MIN_PERIODIC_CELLS : 1);
+static double gravity_top_cells(double nr_gparts, int periodic) {
+  if (!nr_gparts) return HUGE_VAL;
+  double n = floor(cbrt(nr_gparts / SPACE_GRAVITY_TOP_PARTICLES));
+  return fmax(n, periodic ? SPACE_MIN_PERIODIC_CELLS : 1);
 }
 
-static int choose_top_grid(struct space *s, struct sph_error *e) {
-  double support = SPACE_REBUILD_MARGIN * s->kernel_gamma * max_h(s->parts, s->nr_parts);
+/* The grid from every rank's particles: the largest support and the
+ * number of gparts are reduced over the ranks. */
+static int choose_top_grid(struct space *s, const struct domain *dom,
+                           struct sph_error *e) {
+  double global[2] = {max_h(s->parts, s->nr_parts), (double)s->nr_gparts};
+  if (domain_max_doubles(dom, global, 1) || domain_sum_doubles(dom, global + 1, 1))
+    return sph_fail(e, "MPI: cannot reduce the particles' extent");
+  double support = SPACE_REBUILD_MARGIN * s->kernel_gamma * global[0];
   for (int d = 0; d < 3; d++) {
     double n = support > 0 ? floor(s->dim[d] / support) : s->max_top_cells;
-    n = fmin(fmin(n, s->max_top_cells), gravity_top_cells(s));
+    n = fmin(fmin(n, s->max_top_cells), gravity_top_cells(global[1], s->periodic));
     s->cdim[d] = n < 1 ? 1 : (int)n;
     if (s->periodic && s->cdim[d] < SPACE_MIN_PERIODIC_CELLS)
       return sph_fail(e,
@@ -197,10 +212,10 @@ static void repair_links(struct space *s) {
   }
 }
 
-static int grid_index(const struct space *s, const double *x, const double *w) {
+int space_top_index(const struct space *s, const double x[3]) {
   int idx[3];
   for (int d = 0; d < 3; d++) {
-    idx[d] = (int)((x[d] - s->origin[d]) / w[d]);
+    idx[d] = (int)((x[d] - s->origin[d]) / (s->dim[d] / s->cdim[d]));
     if (idx[d] >= s->cdim[d]) idx[d] = s->cdim[d] - 1;
     if (idx[d] < 0) idx[d] = 0;
   }
@@ -270,21 +285,37 @@ static int cell_split(struct space *s, struct cell *c) {
   return 0;
 }
 
-static int build_top_cells(struct space *s) {
+/* The gas of parts/xparts (n) ordered by top cell, first[] each cell's
+ * start. */
+static int sort_by_top(const struct space *s, struct part *parts,
+                       struct xpart *xparts, size_t n, size_t *first) {
+  int *key = malloc((n + 1) * sizeof *key);
+  if (!key) return -1;
+  for (size_t p = 0; p < n; p++) key[p] = space_top_index(s, parts[p].x);
+  int rc = counting_sort(parts, sizeof *parts, n, key, s->nr_top, first) ||
+           counting_sort(xparts, sizeof *xparts, n, key, s->nr_top, first);
+  free(key);
+  return rc;
+}
+
+/* The top cells over this rank's particles and, for the foreign cells,
+ * the proxies' copies (domain/domain.h); owner NULL: one rank. */
+static int build_top_cells(struct space *s, const int *owner, int rank) {
   s->nr_top = s->cdim[0] * s->cdim[1] * s->cdim[2];
   s->top = calloc(s->nr_top, sizeof *s->top);
-  int *key = malloc((s->nr_parts + s->nr_gparts + 1) * sizeof *key);
+  int *gkey = malloc((s->nr_gparts + 1) * sizeof *gkey);
   size_t *first = malloc((s->nr_top + 1) * sizeof *first);
+  size_t *ffirst = malloc((s->nr_top + 1) * sizeof *ffirst);
   size_t *gfirst = calloc(s->nr_top + 1, sizeof *gfirst);
   int rc = -1;
-  if (!s->top || !key || !first || !gfirst) goto out;
+  if (!s->top || !gkey || !first || !ffirst || !gfirst) goto out;
   double w[3];
   for (int d = 0; d < 3; d++) w[d] = s->dim[d] / s->cdim[d];
-  int *gkey = key + s->nr_parts;
-  for (size_t p = 0; p < s->nr_parts; p++) key[p] = grid_index(s, s->parts[p].x, w);
-  for (size_t g = 0; g < s->nr_gparts; g++) gkey[g] = grid_index(s, s->gparts[g].x, w);
-  if (sort_slices(s->parts, s->xparts, s->nr_parts, key, first, s->gparts,
-                  s->nr_gparts, gkey, gfirst, s->nr_top))
+  for (size_t g = 0; g < s->nr_gparts; g++) gkey[g] = space_top_index(s, s->gparts[g].x);
+  if (sort_by_top(s, s->parts, s->xparts, s->nr_parts, first) ||
+      sort_by_top(s, s->foreign_parts, s->foreign_xparts, s->nr_foreign, ffirst) ||
+      counting_sort(s->gparts, sizeof *s->gparts, s->nr_gparts, gkey, s->nr_top,
+                    gfirst))
     goto out;
   for (int i = 0; i < s->cdim[0]; i++)
     for (int j = 0; j < s->cdim[1]; j++)
@@ -296,27 +327,36 @@ static int build_top_cells(struct space *s) {
           c->width[d] = w[d];
           c->loc[d] = s->origin[d] + ijk[d] * w[d];
         }
-        c->hydro.parts = s->parts ? s->parts + first[id] : NULL;
-        c->hydro.xparts = s->xparts ? s->xparts + first[id] : NULL;
-        c->hydro.count = (int)(first[id + 1] - first[id]);
+        c->owner = owner ? owner[id] : 0;
+        c->local = c->owner == rank;
+        struct part *parts = c->local ? s->parts : s->foreign_parts;
+        struct xpart *xparts = c->local ? s->xparts : s->foreign_xparts;
+        const size_t *f = c->local ? first : ffirst;
+        c->hydro.parts = parts ? parts + f[id] : NULL;
+        c->hydro.xparts = xparts ? xparts + f[id] : NULL;
+        c->hydro.count = (int)(f[id + 1] - f[id]);
         c->grav.parts = s->gparts ? s->gparts + gfirst[id] : NULL;
         c->grav.count = (int)(gfirst[id + 1] - gfirst[id]);
         c->top = c;
       }
   rc = 0;
 out:
-  free(key);
+  free(gkey);
   free(first);
+  free(ffirst);
   free(gfirst);
   return rc;
 }
 
-int space_rebuild(struct space *s, struct sph_error *e) {
+int space_rebuild(struct space *s, struct domain *d, struct sph_error *e) {
   space_free_cells(s);
-  wrap_or_bound(s);
-  if (choose_top_grid(s, e)) return -1;
+  if (wrap_or_bound(s, d)) return sph_fail(e, "MPI: cannot reduce the particles' extent");
+  if (choose_top_grid(s, d, e)) return -1;
+  s->nr_top = s->cdim[0] * s->cdim[1] * s->cdim[2];
+  if (domain_distribute(d, s, e)) return -1;
   s->max_depth = 0;
-  if (build_top_cells(s)) return sph_fail(e, "out of memory building cells");
+  if (build_top_cells(s, d->nr_ranks > 1 ? d->owner : NULL, d->rank))
+    return sph_fail(e, "out of memory building cells");
   s->nr_cells = s->nr_top;
   for (int i = 0; i < s->nr_top; i++)
     if (cell_split(s, &s->top[i]))
@@ -382,11 +422,10 @@ static int leaf_violates(const struct cell *c, float gamma, float dx_max) {
   return gamma * c->hydro.h_max + 2 * dx_max > w;
 }
 
-int space_needs_rebuild(const struct space *s) {
-  float dx_max = 0;
-  for (int i = 0; i < s->nr_top; i++) dx_max = fmaxf(dx_max, s->top[i].dx_max);
+int space_needs_rebuild(const struct space *s, float dx_max) {
   for (int i = 0; i < s->nr_top; i++) {
     const struct cell *T = &s->top[i];
+    if (!T->local) continue;
     if (leaf_violates(T, s->kernel_gamma, dx_max)) return 1;
     if (T->grav.count &&
         T->dx_max > SPACE_GRAVITY_REBUILD_DRIFT * cell_smallest_width(T, 0))

@@ -19,6 +19,11 @@ struct space {
   struct part *parts;     /* gas (NULL in a gravity-only run) */
   struct xpart *xparts;
   size_t nr_parts;
+  /* copies of the particles of the foreign top cells next to this
+   * rank's (domain/domain.h; NULL on one rank) */
+  struct part *foreign_parts;
+  struct xpart *foreign_xparts;
+  size_t nr_foreign;
   struct gpart *gparts;   /* every massive particle when gravity is on:
                              one per gas particle (gpart.part links it)
                              and the dark matter (NULL without gravity) */
@@ -56,21 +61,29 @@ struct space {
  * on the default 12^3 grid ran 50 times slower per step than on 3^3. */
 #define SPACE_GRAVITY_TOP_PARTICLES 1000
 
+struct domain;
+
 /* Sorts the particles into cells (reordering parts and xparts), wrapping
- * positions into a periodic box first.  Fails (with a message naming the
+ * positions into a periodic box first.  On several ranks the grid is the
+ * same on all of them (its bounds and supports are reduced), and the
+ * domain moves the particles to their cells' owners and copies the
+ * proxies (domain_distribute).  Fails (with a message naming the
  * smoothing length) when a periodic box is too small for 3 cells of the
- * largest support per side, and on out-of-memory. */
-int space_rebuild(struct space *s, struct sph_error *e);
+ * largest support per side, and on out-of-memory.  Collective. */
+int space_rebuild(struct space *s, struct domain *d, struct sph_error *e);
+
+/* The index of the top cell that holds position x. */
+int space_top_index(const struct space *s, const double x[3]);
 
 /* Brings x into [origin, origin + dim) of a periodic box (particles drift
  * out of it between rebuilds; outputs show them inside). */
 void space_wrap_position(const struct space *s, double x[3]);
 
-/* Whether the cells must be rebuilt before the next step: some particle's
- * support plus the largest drifts since the rebuild exceeds the width of the
- * cells its tasks live on, or gravity particles drifted too far
- * (SPACE_GRAVITY_REBUILD_DRIFT). */
-int space_needs_rebuild(const struct space *s);
+/* Whether this rank's cells must be rebuilt before the next step: some
+ * particle's support plus twice dx_max (the largest drift since the
+ * rebuild, over all ranks) exceeds the width of the cells its tasks live
+ * on, or gravity particles drifted too far (SPACE_GRAVITY_REBUILD_DRIFT). */
+int space_needs_rebuild(const struct space *s, float dx_max);
 
 /* Recomputes h_max of c and every cell below from the particles' h: the
  * pair loops' windows depend on it, so whatever changes h (drift, ghost)
@@ -81,7 +94,7 @@ float cell_update_h_max(struct cell *c);
  * ends (after time steps change them); returns c's. */
 integertime_t cell_update_ti_end_min(struct cell *c);
 
-/* Frees the cells (not the particles). */
+/* Frees the cells and the foreign particles (not the local ones). */
 void space_free_cells(struct space *s);
 
 /* The top cell at grid index (i, j, k), each wrapped periodically. */
