@@ -28,7 +28,8 @@ runs that rebuild when it does.  The repartitioning runs are compared with
 each other instead: with DomainDecomposition:trigger 3 they repartition at
 the same steps on 2, 3 and 4 ranks.
 
-Also checked: the IDs are conserved (each once), particles do change rank
+Also checked: METIS's partition of a clustered scene is balanced within
+SWIFT's minfrac 0.95, the IDs are conserved (each once), particles do change rank
 at the rebuilds, the start-up line names the ranks, statistics.txt's totals
 match, task dumps are written per rank, bad DomainDecomposition values are
 refused, and a broken IC file ends all ranks with its name (within a time
@@ -164,6 +165,22 @@ def repartition_runs(swiftsph, mpiexec, top):
                          f"repartitioning sod: {n} ranks against 2")
 
 
+def balance(swiftsph, mpiexec, top):
+    """METIS's first partition of a clustered scene (the square: gas four
+    times denser inside than out) holds the gas evenly: the lightest rank
+    within SWIFT's default DomainDecomposition:minfrac 0.95 of the
+    heaviest.  Why that bound holds: METIS is asked for 2% imbalance over
+    432 top cells weighted by their particles, about 40 particles a cell,
+    so the granularity leaves a few per cent at most (measured: 0.984)."""
+    d = os.path.join(top, "balance")
+    p = run(mpi(mpiexec, 4, swiftsph, ["--scene", "square", "-t", "1", "-n", "1",
+                                        "-P", "Scene:resolution:32"]), d)
+    line = [l for l in (p.stdout if p else "").splitlines() if "domains:" in l]
+    ratio = float(line[0].split()[-1].rstrip(")")) if line else 0.0
+    check(p is not None and p.returncode == 0 and ratio >= 0.95,
+          f"square on 4 ranks: lightest / heaviest rank {ratio:.3f} >= 0.95")
+
+
 def task_dumps(swiftsph, mpiexec, top):
     d = os.path.join(top, "dumps")
     p = run(mpi(mpiexec, 2, swiftsph, ["--scene", "sedov", "-n", "2", "-y", "1"] +
@@ -204,6 +221,7 @@ def main(argv):
     with tempfile.TemporaryDirectory(prefix="swiftsph-mpi-") as top:
         scene_runs(swiftsph, mpiexec, top)
         repartition_runs(swiftsph, mpiexec, top)
+        balance(swiftsph, mpiexec, top)
         task_dumps(swiftsph, mpiexec, top)
         bad_input(swiftsph, mpiexec, top)
     if failures:
