@@ -50,7 +50,7 @@ TASK_TYPES = (("drift", 14), ("sort", 0), ("density_self", 2),
               ("timestep", 10), ("kick1", 9), ("end_force", 13),
               ("grav_multipole", 16), ("grav_self", 10), ("grav_pair", 11), ("grav_long_range", 5),
               ("grav_mesh", 1), ("grav_down", 15), ("unpack_xv", 17),
-              ("unpack_rho", 17))
+              ("unpack_rho", 17), ("unpack_gparts", 17))
 # Types that libquicksched reserves (docs/timing-format.md).
 LIBRARY_TYPES = ((-2, "mpi_send", 18), (-3, "mpi_recv", 19))
 COLOUR_INDEX = dict(TASK_TYPES + tuple((n, c) for _, n, c in LIBRARY_TYPES))

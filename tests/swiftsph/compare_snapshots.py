@@ -16,20 +16,30 @@ import sys
 import h5py
 import numpy as np
 
-# Per-particle fields of the gas (PartType0) compared; what the run itself
-# writes about its set-up (Header, Parameters, Cells) is not physics.
-FIELDS = ("Coordinates", "Velocities", "InternalEnergies", "Densities",
-          "Pressures", "Entropies", "Masses")
+# Per-particle fields compared, of the gas (PartType0) and the dark matter
+# (PartType1); what the run itself writes about its set-up (Header,
+# Parameters, Cells) is not physics, and the gravitational accelerations
+# and potentials are those of each particle's last force step on several
+# ranks (docs/swiftsph/mpi.md), so they are left out.
+FIELDS = {"PartType0": ("Coordinates", "Velocities", "InternalEnergies", "Densities",
+                        "Pressures", "Entropies", "Masses", "SmoothingLengths"),
+          "PartType1": ("Coordinates", "Velocities", "Masses")}
 
 
 def load(path):
+    """Every particle's IDs and fields (named "PartTypeN/Field"), by ID."""
+    ids, data = [], {}
     with h5py.File(path, "r") as f:
-        gas = f["PartType0"]
-        ids = gas["ParticleIDs"][...]
-        order = np.argsort(ids, kind="stable")
-        data = {name: gas[name][...][order] for name in FIELDS + ("SmoothingLengths",)
-                if name in gas}
-        return ids[order], data
+        for group, names in FIELDS.items():
+            if group not in f:
+                continue
+            g = f[group]
+            order = np.argsort(g["ParticleIDs"][...], kind="stable")
+            ids.append(g["ParticleIDs"][...][order])
+            for name in names:
+                if name in g:
+                    data[f"{group}/{name}"] = g[name][...][order]
+    return ids, data
 
 
 def main(argv):
@@ -41,16 +51,20 @@ def main(argv):
     args = p.parse_args(argv)
     ids_a, a = load(args.a)
     ids_b, b = load(args.b)
-    if len(np.unique(ids_a)) != len(ids_a) or len(np.unique(ids_b)) != len(ids_b):
-        print("FAIL: a particle ID occurs twice")
+    if len(ids_a) != len(ids_b):
+        print("FAIL: the snapshots hold different particle types")
         return 1
-    if not np.array_equal(ids_a, ids_b):
-        print(f"FAIL: the particle IDs differ ({len(ids_a)} against {len(ids_b)}; "
-              f"{len(np.setxor1d(ids_a, ids_b))} in one only)")
-        return 1
+    for ia, ib in zip(ids_a, ids_b):
+        if len(np.unique(ia)) != len(ia) or len(np.unique(ib)) != len(ib):
+            print("FAIL: a particle ID occurs twice")
+            return 1
+        if not np.array_equal(ia, ib):
+            print(f"FAIL: the particle IDs differ ({len(ia)} against {len(ib)}; "
+                  f"{len(np.setxor1d(ia, ib))} in one only)")
+            return 1
     worst_ok = True
-    for name in FIELDS:
-        if name not in a:
+    for name in a:
+        if name.endswith("SmoothingLengths"):
             continue
         if name not in b:
             print(f"FAIL: {name} is missing in {args.b}")
@@ -59,17 +73,19 @@ def main(argv):
         diff = np.abs(a[name].astype(np.float64) - b[name]).max() / scale
         ok = diff <= args.tolerance
         worst_ok &= ok
-        print(f"  {name:18s} largest difference {diff:.2e} of its scale"
+        print(f"  {name:28s} largest difference {diff:.2e} of its scale"
               f"{'' if ok else '  > ' + str(args.tolerance)}")
-    h_a, h_b = a["SmoothingLengths"], b["SmoothingLengths"]
-    h_diff = (np.abs(h_a.astype(np.float64) - h_b) / h_a).max()
-    h_ok = h_diff <= args.h_tolerance
-    print(f"  {'SmoothingLengths':18s} largest difference {h_diff:.2e} of its own"
-          f"{'' if h_ok else '  > ' + str(args.h_tolerance)}")
+    h_ok = True
+    if "PartType0/SmoothingLengths" in a:
+        h_a, h_b = a["PartType0/SmoothingLengths"], b["PartType0/SmoothingLengths"]
+        h_diff = (np.abs(h_a.astype(np.float64) - h_b) / h_a).max()
+        h_ok = h_diff <= args.h_tolerance
+        print(f"  {'PartType0/SmoothingLengths':28s} largest difference {h_diff:.2e} "
+              f"of its own{'' if h_ok else '  > ' + str(args.h_tolerance)}")
     if not (worst_ok and h_ok):
         print("FAIL: the snapshots differ beyond rounding")
         return 1
-    print(f"OK: {len(ids_a)} particles agree")
+    print(f"OK: {sum(len(i) for i in ids_a)} particles agree")
     return 0
 
 

@@ -3,7 +3,8 @@ one process, and a rank's failure ends the whole run.
 
     test_mpi_runs.py SWIFTSPH MPIEXEC
 
-Each scene (sod, sedov) runs once as a plain process and then under
+Each scene (sod, sedov: hydrodynamics; plummer: gravity; evrard: both)
+runs once as a plain process and then under
 `MPIEXEC -np N --oversubscribe` for N = 1..4, one thread per rank; the final
 snapshots are compared particle by particle (matched by ID:
 compare_snapshots.py), and the runs' timesteps.txt must list the same steps
@@ -14,7 +15,9 @@ one process does (pairs across ranks are computed on both sides, and the
 tasks run in another order), so sums differ in their last bits, as between
 1 and 2 threads (test_threads.c); the bounds are test_threads.c's - 1e-5 of
 each field's largest magnitude, h within twice SPH:h_tolerance, which the
-runs set to 1e-6 - and measured here <= 1e-6 for every field.  A particle
+runs set to 1e-6 - and measured here <= 1e-6 for every field (gravity's
+fields too: the ranks keep one process's particle order and build its
+trees, so every multipole and every opening decision is one process's).  A particle
 missing from a proxy, a lost or doubled message, a stale density or a
 particle on two ranks gives 1e-2 and more (one neighbour is ~1/50 of a sum),
 a different time bin a factor 2 in a step.
@@ -32,8 +35,8 @@ Also checked: METIS's partition of a clustered scene is balanced within
 SWIFT's minfrac 0.95, the IDs are conserved (each once), particles do change rank
 at the rebuilds, the start-up line names the ranks, statistics.txt's totals
 match, task dumps are written per rank, bad DomainDecomposition values are
-refused, and a broken IC file ends all ranks with its name (within a time
-limit: a hang fails).
+refused, a broken IC file ends all ranks with its name, and kill -9 of one
+rank ends the run (within a time limit: a hang fails).
 """
 import os
 import subprocess
@@ -54,6 +57,13 @@ SCENES = {
             "-P", "Snapshots:delta_time:0.1"],
     "sedov": ["-P", "Scene:resolution:16", "-P", "TimeIntegration:time_end:0.01",
               "-P", "Snapshots:delta_time:0.01"],
+    # gravity alone (open box, 13,824 gparts: 2 x 2 x 2 top cells, so that
+    # one process's grid has a cell per rank and the ranks build its trees)
+    "plummer": ["-P", "Scene:resolution:24", "-P", "TimeIntegration:time_end:0.1",
+                "-P", "Snapshots:delta_time:0.1"],
+    # gas and gravity (33,504 particles, 3 x 3 x 3 top cells)
+    "evrard": ["-P", "Scene:resolution:32", "-P", "TimeIntegration:time_end:0.05",
+               "-P", "Snapshots:delta_time:0.05"],
 }
 COMMON = ["-t", "1", "-P", "SPH:h_tolerance:1e-6"]
 NO_REPARTITION = ["-P", "DomainDecomposition:repartition_type:none"]
@@ -85,14 +95,15 @@ def mpi(mpiexec, n, swiftsph, args):
 
 
 def steps_of(path):
-    """(step, time, bin min, bin max, updates) of every line."""
+    """(step, time, bin min, bin max, updates, g-updates) of every line."""
     rows = []
     with open(path) as f:
         for line in f:
             if line.startswith("#") or not line.strip():
                 continue
             c = line.split()
-            rows.append((int(c[0]), float(c[1]), int(c[5]), int(c[6]), int(c[7])))
+            rows.append((int(c[0]), float(c[1]), int(c[5]), int(c[6]), int(c[7]),
+                         int(c[8])))
     return rows
 
 
@@ -213,6 +224,54 @@ def bad_input(swiftsph, mpiexec, top):
           ("" if p is not None else f" (still running after {TIME_LIMIT} s)"))
 
 
+def processes_with(text):
+    """The processes whose command line contains text (from /proc)."""
+    pids = []
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry}/cmdline", "rb") as f:
+                cmdline = f.read().decode(errors="replace")
+        except OSError:
+            continue
+        if text in cmdline and "swiftsph" in cmdline:
+            pids.append(int(entry))
+    return pids
+
+
+def killed_rank(swiftsph, mpiexec, top):
+    """kill -9 of one rank in the middle of a run ends the whole run, with
+    mpiexec's message naming the signal, not a hang of the other rank."""
+    import signal
+    import time
+    d = os.path.join(top, "killed")
+    os.makedirs(d, exist_ok=True)
+    marker = f"Snapshots:basename:killed{os.getpid()}"
+    p = subprocess.Popen(mpi(mpiexec, 2, swiftsph, ["--scene", "sedov", "-t", "1", "-P",
+                                                     "Scene:resolution:32", "-P", marker]),
+                         cwd=d, env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True)
+    ranks = []
+    for _ in range(100):  # until both ranks run, at most 10 s
+        ranks = [pid for pid in processes_with(marker) if pid != p.pid]
+        if len(ranks) >= 2:
+            break
+        time.sleep(0.1)
+    ok = len(ranks) >= 2
+    if ok:
+        time.sleep(2)  # well into the steps
+        os.kill(max(ranks), signal.SIGKILL)
+    try:
+        _, err = p.communicate(timeout=60)
+        ended = p.returncode != 0
+    except subprocess.TimeoutExpired:
+        p.kill()
+        err, ended = "", False
+    check(ok and ended and "signal 9" in err,
+          "kill -9 of one rank ends the whole run with the signal named, no hang")
+
+
 def main(argv):
     if len(argv) != 2:
         print(__doc__)
@@ -224,6 +283,7 @@ def main(argv):
         balance(swiftsph, mpiexec, top)
         task_dumps(swiftsph, mpiexec, top)
         bad_input(swiftsph, mpiexec, top)
+        killed_rank(swiftsph, mpiexec, top)
     if failures:
         print(f"{len(failures)} check(s) failed")
         return 1

@@ -242,9 +242,18 @@ static int gravity_setup(const struct app_options *o, struct app_run *run,
     return sph_fail(e, "Gravity:max_physical_DM_softening: %g must be > 0 "
                        "for a run with dark matter",
                     en->grav.epsilon_dm);
+  if (o->force_checks > 0 && en->dom.nr_ranks > 1)
+    return sph_fail(e, "--gravity-force-checks: run it on one rank (the exact "
+                       "forces need every particle)");
+  /* this rank's share of the dark matter, as of the gas (keep_share) */
+  size_t first, count;
+  domain_share(&en->dom, run->dark_matter_count, &first, &count);
+  en->dom.dm_first = (long long)first;
   struct gpart *dm = run->dark_matter;
+  if (count) memmove(dm, dm + first, count * sizeof *dm);
   run->dark_matter = NULL;
-  if (make_gparts(en, dm, run->dark_matter_count, e)) return -1;
+  if (make_gparts(en, dm, count, e)) return -1;
+  en->dom.grav = &en->grav;
   en->force_checks_every = o->force_checks;
   if (!s->periodic) return 0;
   if (pm_mesh_create(&en->mesh, en->grav.mesh_side_length, s->dim,
@@ -303,9 +312,11 @@ static int domain_from_params(const struct params *p, struct domain *d,
 
 /* Of the particles every rank made alike, this rank's share: the first
  * rebuild sends each to the owner of its cell (domain/exchange.c). */
-static void keep_share(const struct domain *d, struct space *s) {
+static void keep_share(struct domain *d, struct space *s) {
   size_t first, count;
   domain_share(d, s->nr_parts, &first, &count);
+  d->gas_first = (long long)first;
+  d->gas_total = (long long)s->nr_parts;
   if (count) memmove(s->parts, s->parts + first, count * sizeof *s->parts);
   s->nr_parts = count;
 }
@@ -323,10 +334,6 @@ int app_make_particles(const struct app_options *o, struct app_run *run,
   if (app_hydro_props(p, &run->units, &en->hydro, e) || time_from_params(run, e))
     return -1;
   if (choose_physics(o, en, e)) return -1;
-  if (en->with_gravity && en->dom.nr_ranks > 1)
-    return sph_fail(e, "self-gravity on %d MPI ranks: not implemented yet "
-                       "(hydrodynamics runs on several ranks; run gravity on one)",
-                    en->dom.nr_ranks);
   if (o->write_ics && en->dom.nr_ranks > 1)
     return sph_fail(e, "--write-ics: run it on one rank (it writes the "
                        "particles and stops)");
@@ -416,12 +423,14 @@ int app_run_steps(const struct app_options *o, struct app_run *run,
       app_write_snapshot(en, en->next_snapshot++, en->tl.time_end, e))
     return -1;
   double wall = outputs_wall_clock() - en->wall_start;
-  long long migrated = en->dom.migrated;
-  if (domain_sum_llongs(&en->dom, &migrated, 1))
+  long long traffic[3] = {en->dom.migrated, en->dom.messages, en->dom.bytes_sent};
+  if (domain_sum_llongs(&en->dom, traffic, 3))
     return sph_fail(e, "MPI: cannot sum the particle moves");
   if (en->dom.rank == 0 && en->dom.nr_ranks > 1)
-    printf("[swiftsph] %lld particles changed rank at %d rebuilds\n", migrated,
-           en->dom.distributions - 1);
+    printf("[swiftsph] %lld particles changed rank at %d rebuilds; the steps sent "
+           "%lld messages, %.3g MB (%.3g MB per step)\n", traffic[0],
+           en->dom.distributions - 1, traffic[1], 1e-6 * (double)traffic[2],
+           en->step ? 1e-6 * (double)traffic[2] / (double)en->step : 0.0);
   if (en->dom.rank == 0)
     printf("[swiftsph] %lld steps, %.3f s wall-clock\n", en->step, wall);
   return 0;

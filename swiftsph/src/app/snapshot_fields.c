@@ -599,25 +599,27 @@ static int write_snapshot_here(struct engine *e, int index, double time,
 int app_write_snapshot(struct engine *e, int index, double time, struct sph_error *err) {
   struct space *s = &e->space;
   if (e->dom.nr_ranks == 1) return write_snapshot_here(e, index, time, err);
-  struct part *parts;
-  struct xpart *xparts;
-  size_t n;
-  if (domain_gather(&e->dom, s, &parts, &xparts, &n, err)) return -1;
+  struct gathered all;
+  if (domain_gather(&e->dom, s, &all, err)) return -1;
   int rc = 0;
   if (e->dom.rank == 0) {
-    struct part *own = s->parts;
-    struct xpart *own_x = s->xparts;
-    const size_t own_n = s->nr_parts;
-    s->parts = parts;
-    s->xparts = xparts;
-    s->nr_parts = n;
+    const struct gathered own = {s->parts, s->xparts, s->gparts, s->nr_parts,
+                                 s->nr_gparts};
+    s->parts = all.parts;
+    s->xparts = all.xparts;
+    s->gparts = all.gparts;
+    s->nr_parts = all.nr_parts;
+    s->nr_gparts = all.nr_gparts;
     rc = write_snapshot_here(e, index, time, err);
-    s->parts = own;
-    s->xparts = own_x;
-    s->nr_parts = own_n;
+    s->parts = own.parts;
+    s->xparts = own.xparts;
+    s->gparts = own.gparts;
+    s->nr_parts = own.nr_parts;
+    s->nr_gparts = own.nr_gparts;
   }
-  free(parts);
-  free(xparts);
+  free(all.parts);
+  free(all.xparts);
+  free(all.gparts);
   return domain_agree(&e->dom, rc, err);
 }
 

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "gravity/gpart.h"
 #include "hydro/part.h"
 
 int domain_init(struct domain *d, struct sph_error *err) {
@@ -25,7 +26,9 @@ int domain_init(struct domain *d, struct sph_error *err) {
   if (MPI_Type_contiguous((int)sizeof(struct part), MPI_BYTE, &d->part_type) ||
       MPI_Type_commit(&d->part_type) ||
       MPI_Type_contiguous((int)sizeof(struct xpart), MPI_BYTE, &d->xpart_type) ||
-      MPI_Type_commit(&d->xpart_type))
+      MPI_Type_commit(&d->xpart_type) ||
+      MPI_Type_contiguous((int)sizeof(struct gpart), MPI_BYTE, &d->gpart_type) ||
+      MPI_Type_commit(&d->gpart_type))
     return sph_fail(err, "MPI: cannot make the particles' datatypes");
   return 0;
 }
@@ -36,6 +39,8 @@ void domain_free(struct domain *d) {
   free(d->send_to);
   free(d->cell_cost);
   free(d->pair_cost);
+  free(d->cell_first);
+  d->cell_first = NULL;
   d->cell_cost = d->pair_cost = NULL;
   d->owner = NULL;
   d->send_to = NULL;
@@ -43,6 +48,7 @@ void domain_free(struct domain *d) {
   if (d->nr_ranks > 0 && d->comm != MPI_COMM_NULL) { /* domain_init ran */
     MPI_Type_free(&d->part_type);
     MPI_Type_free(&d->xpart_type);
+    MPI_Type_free(&d->gpart_type);
     d->comm = MPI_COMM_NULL;
   }
 }

@@ -24,7 +24,12 @@
 
 #include "error.h"
 
+/* Message kinds per top cell (a message's tag is cell * DOMAIN_TAGS +
+ * kind): positions, densities, gparts. */
+#define DOMAIN_TAGS 3
+
 struct space;
+struct gravity_props;
 struct engine;
 struct cell;
 
@@ -53,7 +58,9 @@ struct domain_buffer {
 struct domain {
   int rank, nr_ranks;
   MPI_Comm comm;
-  MPI_Datatype part_type, xpart_type; /* one struct part / xpart */
+  MPI_Datatype part_type, xpart_type, gpart_type; /* one struct of each */
+  const struct gravity_props *grav; /* set with self-gravity: its reach
+                                       makes the gravity proxies */
 
   /* DomainDecomposition: keys */
   enum domain_initial initial;
@@ -84,6 +91,16 @@ struct domain {
                            rebuilds after the first (the run's summary) */
   int distributions;    /* rebuilds so far */
   long long total_parts; /* gas particles of all ranks (at the rebuild) */
+  long long messages, bytes_sent; /* this rank's step messages so far */
+
+  /* The particles' order, kept as one process keeps it (exchange.c's
+   * order keys): before the first rebuild, this rank's share of the
+   * arrays every rank made alike (gas from gas_first of gas_total, dark
+   * matter from dm_first); then each top cell's first local part and
+   * gpart at the last rebuild (cell_first, nr_top + 1 of each). */
+  long long gas_first, gas_total, dm_first;
+  size_t *cell_first;
+  int cell_first_n;     /* the top cells of that rebuild */
 };
 
 /* Fills d from MPI_COMM_WORLD when MPI is initialised, else one rank. */
@@ -131,14 +148,21 @@ int domain_distribute(struct domain *d, struct space *s, struct sph_error *err);
  * engine then rebuilds before the next step).  Collective. */
 int domain_check_balance(struct engine *e, struct sph_error *err);
 
-/* Rank 0 receives every rank's particles (in rank order) in new arrays
- * *parts, *xparts of *n; the other ranks get NULL.  For outputs that are
- * one file (a snapshot).  Collective. */
-struct part;
-struct xpart;
+/* After a rebuild's cells are made (space.c): where each top cell's
+ * local particles start, the order keys of the next rebuild. */
+int domain_note_cells(struct domain *d, const struct space *s);
+
+/* Rank 0 receives every rank's particles (in rank order) in new arrays,
+ * the gas's links to its gparts made right for them; the other ranks get
+ * NULL arrays.  For outputs that are one file (a snapshot).  Collective. */
+struct gathered {
+  struct part *parts;
+  struct xpart *xparts;
+  struct gpart *gparts;
+  size_t nr_parts, nr_gparts;
+};
 int domain_gather(const struct domain *d, const struct space *s,
-                  struct part **parts, struct xpart **xparts, size_t *n,
-                  struct sph_error *err);
+                  struct gathered *all, struct sph_error *err);
 
 /* ---- a step's communication (proxy.c) ---- */
 
@@ -159,10 +183,32 @@ int domain_add_comm_tasks(struct engine *e);
 void domain_pack_xv(struct engine *e, struct cell *T);
 void domain_pack_rho(struct engine *e, struct cell *T);
 
+/* ---- gravity (proxy_gravity.c) ---- */
+
+/* After every local top cell's multipoles are built: every rank gets the
+ * top-level tensors of every top cell from its owner (one
+ * MPI_Allgatherv), so that far cells need no particles.  Collective. */
+int domain_share_top_tensors(struct engine *e, struct sph_error *err);
+
+/* Whether gravity's pair tasks join top cells a and b this step (their
+ * top multipoles fail the criterion, both have gparts, one is active):
+ * then b's owner sends its gparts to a's, and the other way round. */
+int domain_gravity_pair(const struct engine *e, const struct cell *a,
+                        const struct cell *b);
+
+/* After domain_share_top_tensors: the gparts of the foreign top cells
+ * that local pair tasks need this step come from their owners, and their
+ * multipoles below the top are built, in a graph of its own (sends,
+ * receives and unpacks); this rank's such cells go to the ranks that need
+ * them.  Before the step's graph is built, which then finds every tree
+ * it meets as one process has it. */
+int domain_exchange_gparts(struct engine *e, struct sph_error *err);
+
 /* The unpack tasks' functions (rows of task_types.h). */
 struct task_args;
 void domain_task_unpack_xv(struct engine *e, const struct task_args *a);
 void domain_task_unpack_rho(struct engine *e, const struct task_args *a);
+void domain_task_unpack_gparts(struct engine *e, const struct task_args *a);
 
 /* Frees the message buffers (before the cells change). */
 void domain_free_buffers(struct domain *d);

@@ -26,19 +26,10 @@
 #include "engine/engine.h"
 #include "engine/physics_module.h"
 #include "engine/task_types.h"
+#include "domain/messages.h"
 
 enum { SEND_XV = 1, SEND_RHO = 2 };
-enum { KIND_XV, KIND_RHO };
 
-/* Sends and receives are the first things a step's critical path waits
- * for on the other rank: they go ahead of any other ready task. */
-#define MESSAGE_PRIORITY ((int64_t)1 << 40)
-
-static int tag(int cell, int kind) { return 2 * cell + kind; }
-
-static int cell_index(const struct engine *e, const struct cell *T) {
-  return (int)(T - e->space.top);
-}
 
 /* Whether a hydro pair task joins top cells a and b this step. */
 static int pair_works(const struct engine *e, const struct cell *a,
@@ -53,7 +44,7 @@ static void for_neighbours(const struct engine *e, const struct cell *T,
                            void (*fn)(void *ctx, const struct cell *N),
                            void *ctx) {
   const struct space *s = &e->space;
-  const int c = cell_index(e, T), n1 = s->cdim[1], n2 = s->cdim[2];
+  const int c = top_index(e, T), n1 = s->cdim[1], n2 = s->cdim[2];
   const int i = c / (n1 * n2), j = (c / n2) % n1, k = c % n2;
   for (int o = 0; o < 27; o++) {
     if (o == 13) continue; /* T itself */
@@ -64,29 +55,30 @@ static void for_neighbours(const struct engine *e, const struct cell *T,
   }
 }
 
-static struct domain_buffer *ensure(struct domain_buffer **set, int nr_top,
-                                    int c, size_t bytes) {
-  if (!*set && !(*set = calloc((size_t)nr_top, sizeof **set))) return NULL;
-  struct domain_buffer *b = &(*set)[c];
-  if (b->bytes < bytes) {
-    void *data = realloc(b->data, bytes);
-    if (!data) return NULL;
-    b->data = data;
-    b->bytes = bytes;
-  }
-  return b;
-}
-
 /* ---- the receiving side ---- */
+
+struct local_pair {
+  const struct engine *e;
+  const struct cell *T;
+  int found;
+};
+
+static void note_local_pair(void *ctx, const struct cell *N) {
+  struct local_pair *l = ctx;
+  l->found |= N->local && pair_works(l->e, l->T, N);
+}
 
 int domain_add_foreign_cell_tasks(struct engine *e, struct cell *T, int touched) {
   struct domain *d = &e->dom;
   T->t_drift = T->t_kick2 = T->t_timestep = T->t_kick1 = -1;
-  if (!touched || !T->hydro.count) return 0;
-  const int c = cell_index(e, T);
+  /* touched by some module; the gas comes when hydro's tasks need it */
+  struct local_pair l = {e, T, 0};
+  if (touched && e->with_hydro) for_neighbours(e, T, note_local_pair, &l);
+  if (!l.found) return 0;
+  const int c = top_index(e, T);
   qsched_task_t recv =
       qsched_addrecv(e->sched, T->hydro.parts, T->hydro.count, d->part_type,
-                     T->owner, tag(c, KIND_XV), d->comm, MESSAGE_PRIORITY);
+                     T->owner, message_tag(c, KIND_XV), d->comm, MESSAGE_PRIORITY);
   T->t_drift = graph_add_task(e, TASK_UNPACK_XV, T, NULL, 0, NULL);
   return recv < 0 || T->t_drift < 0 || graph_depend(e, recv, T->t_drift);
 }
@@ -106,13 +98,13 @@ static void after_local_ghost(void *ctx, const struct cell *N) {
 static int add_density_receive(struct engine *e, struct cell *F) {
   struct domain *d = &e->dom;
   if (F->t_drift < 0 || !cell_is_active_hydro(F, e->ti_current)) return 0;
-  const int c = cell_index(e, F);
-  struct domain_buffer *b = ensure(&d->rho, e->space.nr_top, c,
+  const int c = top_index(e, F);
+  struct domain_buffer *b = domain_buffer_ensure(&d->rho, e->space.nr_top, c,
                                    (size_t)F->hydro.count * sizeof(struct part));
   if (!b) return -1;
   qsched_task_t recv =
       qsched_addrecv(e->sched, b->data, F->hydro.count, d->part_type, F->owner,
-                     tag(c, KIND_RHO), d->comm, MESSAGE_PRIORITY);
+                     message_tag(c, KIND_RHO), d->comm, MESSAGE_PRIORITY);
   F->hydro.t_ghost = graph_add_task(e, TASK_UNPACK_RHO, F, NULL, 0, NULL);
   if (recv < 0 || F->hydro.t_ghost < 0 || graph_depend(e, recv, F->hydro.t_ghost))
     return -1;
@@ -128,12 +120,12 @@ void domain_task_unpack_xv(struct engine *e, const struct task_args *a) {
   T->ti_drift = e->ti_current;
   T->hydro.sorted = 0; /* the owner's drift moved them: sort afresh */
   cell_update_h_max(T);
-  cell_update_ti_end_min(T);
+  cell_update_hydro_ti_end_min(T);
 }
 
 void domain_task_unpack_rho(struct engine *e, const struct task_args *a) {
   struct cell *T = a->ci;
-  memcpy(T->hydro.parts, e->dom.rho[cell_index(e, T)].data,
+  memcpy(T->hydro.parts, e->dom.rho[top_index(e, T)].data,
          (size_t)T->hydro.count * sizeof *T->hydro.parts);
   cell_update_h_max(T);
 }
@@ -153,7 +145,7 @@ static void note_need(void *ctx, const struct cell *N) {
 
 static int add_sends(struct engine *e, struct cell *T, unsigned char *rank_needs) {
   struct domain *d = &e->dom;
-  const int c = cell_index(e, T);
+  const int c = top_index(e, T);
   memset(rank_needs, 0, (size_t)d->nr_ranks);
   struct needs n = {e, T, rank_needs};
   for_neighbours(e, T, note_need, &n);
@@ -161,17 +153,19 @@ static int add_sends(struct engine *e, struct cell *T, unsigned char *rank_needs
   const int active = cell_is_active_hydro(T, e->ti_current);
   for (int r = 0; r < d->nr_ranks; r++) {
     if (!rank_needs[r]) continue;
-    struct domain_buffer *xv = ensure(&d->xv, e->space.nr_top, c, bytes);
-    struct domain_buffer *rho = active ? ensure(&d->rho, e->space.nr_top, c, bytes) : NULL;
+    struct domain_buffer *xv = domain_buffer_ensure(&d->xv, e->space.nr_top, c, bytes);
+    struct domain_buffer *rho = active ? domain_buffer_ensure(&d->rho, e->space.nr_top, c, bytes) : NULL;
     if (!xv || (active && !rho)) return -1;
     d->step_sends[c] |= SEND_XV | (active ? SEND_RHO : 0);
+    d->messages += active ? 2 : 1;
+    d->bytes_sent += (long long)bytes * (active ? 2 : 1);
     qsched_task_t s = qsched_addsend(e->sched, xv->data, T->hydro.count,
-                                     d->part_type, r, tag(c, KIND_XV), d->comm,
+                                     d->part_type, r, message_tag(c, KIND_XV), d->comm,
                                      MESSAGE_PRIORITY);
     if (s < 0 || graph_depend(e, T->t_drift, s)) return -1;
     if (!active) continue;
     s = qsched_addsend(e->sched, rho->data, T->hydro.count, d->part_type, r,
-                       tag(c, KIND_RHO), d->comm, MESSAGE_PRIORITY);
+                       message_tag(c, KIND_RHO), d->comm, MESSAGE_PRIORITY);
     if (s < 0 || graph_depend(e, T->hydro.t_ghost, s)) return -1;
   }
   return 0;
@@ -200,7 +194,7 @@ int domain_add_comm_tasks(struct engine *e) {
 
 static void pack(struct engine *e, struct cell *T, int bit,
                  struct domain_buffer *set) {
-  const int c = cell_index(e, T);
+  const int c = top_index(e, T);
   if (e->dom.nr_ranks == 1 || !(e->dom.step_sends[c] & bit)) return;
   memcpy(set[c].data, T->hydro.parts, (size_t)T->hydro.count * sizeof *T->hydro.parts);
 }
@@ -211,6 +205,19 @@ void domain_pack_xv(struct engine *e, struct cell *T) {
 
 void domain_pack_rho(struct engine *e, struct cell *T) {
   pack(e, T, SEND_RHO, e->dom.rho);
+}
+
+struct domain_buffer *domain_buffer_ensure(struct domain_buffer **set, int nr_top,
+                                           int c, size_t bytes) {
+  if (!*set && !(*set = calloc((size_t)nr_top, sizeof **set))) return NULL;
+  struct domain_buffer *b = &(*set)[c];
+  if (b->bytes < bytes) {
+    void *data = realloc(b->data, bytes);
+    if (!data) return NULL;
+    b->data = data;
+    b->bytes = bytes;
+  }
+  return b;
 }
 
 static void free_set(struct domain_buffer **set, int n) {

@@ -18,4 +18,5 @@ target_sources(swiftsph_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/domain.c
   ${CMAKE_CURRENT_LIST_DIR}/exchange.c
   ${CMAKE_CURRENT_LIST_DIR}/proxy.c
+  ${CMAKE_CURRENT_LIST_DIR}/proxy_gravity.c
   ${CMAKE_CURRENT_LIST_DIR}/repartition.c)

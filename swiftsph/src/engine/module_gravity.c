@@ -27,7 +27,13 @@
  *   one cell run at the same time.
  * - Every gravity task waits for its cells' drifts, which by then find
  *   the particles where before_graph put them: they only ready the gas
- *   for hydro's loops. */
+ *   for hydro's loops.
+ * - On several MPI ranks (domain/proxy_gravity.c): only the local top
+ *   cells are built, drifted and get self, long-range, mesh and down
+ *   tasks; before_graph then shares every top cell's tensors and brings
+ *   the gparts of the foreign cells that local pair tasks meet, so that
+ *   the graph is built from the trees one process has; the mesh's density
+ *   is summed over the ranks before its solve. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -48,17 +54,33 @@ static int prepare_cells(struct engine *e, struct sph_error *err) {
 
 static void release_cells(struct engine *e) { gravity_tensors_free(&e->space); }
 
+/* Whether T's gravity may be active: a foreign top cell's progeny hold
+ * the step ends of the gparts last received (see cell.h's
+ * cell_may_be_active_hydro). */
+static int may_be_active(const struct engine *e, const struct cell *c) {
+  return cell_is_active_gravity(c->top->local ? c : c->top, e->ti_current);
+}
+
 static int any_active(const struct engine *e) {
   for (int t = 0; t < e->space.nr_top; t++)
     if (cell_is_active_gravity(&e->space.top[t], e->ti_current)) return 1;
   return 0;
 }
 
-/* Every top cell with gparts, as soon as one gpart is active. */
+/* Every local top cell with gparts, as soon as one gpart is active, and
+ * the foreign ones that local pair tasks meet. */
 static void mark_touched(const struct engine *e, char *touched) {
   if (!any_active(e)) return;
-  for (int t = 0; t < e->space.nr_top; t++)
-    if (e->space.top[t].grav.count) touched[t] = 1;
+  const struct space *s = &e->space;
+  for (int t = 0; t < s->nr_top; t++) {
+    const struct cell *T = &s->top[t];
+    if (T->local) {
+      touched[t] |= T->grav.count > 0;
+      continue;
+    }
+    for (int l = 0; l < s->nr_top && !touched[t]; l++)
+      touched[t] = s->top[l].local && domain_gravity_pair(e, &s->top[l], T);
+  }
 }
 
 /* A cell whose interactions are split into its children's tasks: one
@@ -87,7 +109,13 @@ static int add_resources(struct engine *e, struct cell *T, int owner) {
 }
 
 static int active(const struct engine *e, const struct cell *c) {
-  return c->grav.count && cell_is_active_gravity(c, e->ti_current);
+  return c->grav.count && may_be_active(e, c);
+}
+
+/* The drift a gravity task on top cell T waits for: none for a foreign
+ * one, whose gparts came before the graph. */
+static qsched_task_t drift_of(const struct cell *T) {
+  return T->local ? T->t_drift : -1;
 }
 
 /* One task of `type` on c (and cj), locking their resources, between the
@@ -96,11 +124,11 @@ static int add_interaction_task(struct engine *e, int type, struct cell *ci,
                                 struct cell *cj, const double *shift) {
   qsched_task_t t = graph_add_task(e, type, ci, cj, 0, shift);
   if (t < 0 || graph_lock(e, t, ci->grav.res) ||
-      graph_depend(e, ci->top->t_drift, t) ||
+      graph_depend(e, drift_of(ci->top), t) ||
       graph_depend(e, t, ci->top->grav.t_down))
     return -1;
   return cj && (graph_lock(e, t, cj->grav.res) ||
-                graph_depend(e, cj->top->t_drift, t) ||
+                graph_depend(e, drift_of(cj->top), t) ||
                 graph_depend(e, t, cj->top->grav.t_down));
 }
 
@@ -145,7 +173,7 @@ static int add_selfs(struct engine *e, struct cell *c) {
 static int add_cell_tasks(struct engine *e, struct cell *T, int touched,
                           struct module_ends *ends) {
   struct cell_gravity *g = &T->grav;
-  const int is_active = touched && active(e, T);
+  const int is_active = touched && active(e, T) && T->local;
   if (graph_add_cell_task(e, is_active, TASK_GRAV_LONG_RANGE, T, &g->t_long_range) ||
       graph_add_cell_task(e, is_active && e->mesh, TASK_GRAV_MESH, T, &g->t_mesh) ||
       graph_add_cell_task(e, is_active, TASK_GRAV_DOWN, T, &g->t_down))
@@ -160,13 +188,14 @@ static int add_cell_tasks(struct engine *e, struct cell *T, int touched,
           graph_depend(e, g->t_long_range, g->t_down));
 }
 
-/* The self and pair tasks of the step. */
+/* The self and pair tasks of the step: those with a local top cell. */
 static int add_interactions(struct engine *e) {
   struct space *s = &e->space;
   for (int i = 0; i < s->nr_top; i++) {
-    if (add_selfs(e, &s->top[i])) return -1;
+    if (s->top[i].local && add_selfs(e, &s->top[i])) return -1;
     for (int j = i + 1; j < s->nr_top; j++)
-      if (add_pairs(e, &s->top[i], &s->top[j])) return -1;
+      if ((s->top[i].local || s->top[j].local) && add_pairs(e, &s->top[i], &s->top[j]))
+        return -1;
   }
   return 0;
 }
@@ -178,7 +207,7 @@ static int before_graph(struct engine *e, struct sph_error *err) {
   qsched_reset(e->sched);
   e->graph.count = 0;
   for (int t = 0; t < e->space.nr_top; t++)
-    if (e->space.top[t].grav.count &&
+    if (e->space.top[t].grav.count && e->space.top[t].local &&
         graph_add_task(e, TASK_GRAV_MULTIPOLE, &e->space.top[t], NULL, 0, NULL) < 0)
       return sph_fail(err, "out of memory for the multipole tasks");
   int rc = qsched_run(e->sched, e->nr_threads, runner_run_task, e);
@@ -186,8 +215,18 @@ static int before_graph(struct engine *e, struct sph_error *err) {
     return sph_fail(err, "step %lld: scheduler error: %s", e->step,
                     qsched_strerror(rc));
   step_graph_record_costs(e);
+  if (domain_share_top_tensors(e, err) || domain_exchange_gparts(e, err)) return -1;
   if (!e->mesh) return 0;
-  return pm_mesh_compute(e->mesh, e->space.gparts, e->space.nr_gparts, err);
+  /* every rank's gparts on the density, then the solve on each */
+  size_t n;
+  double *density = pm_mesh_density(e->mesh, &n);
+  if (domain_agree(&e->dom, pm_mesh_assign(e->mesh, e->space.gparts,
+                                           e->space.nr_gparts, err), err))
+    return -1;
+  if (domain_sum_doubles(&e->dom, density, (int)n))
+    return sph_fail(err, "MPI: cannot sum the mesh's density");
+  pm_mesh_solve(e->mesh);
+  return 0;
 }
 
 /* --gravity-force-checks N: on a step where every gpart was active (each
@@ -290,6 +329,9 @@ int gravity_snapshot_begin(struct engine *e, integertime_t ti, struct gpart **sa
                            struct sph_error *err) {
   const struct space *s = &e->space;
   *saved = NULL;
+  /* On several ranks: each gpart's last force step, as SWIFT's
+   * snapshots hold (a serial evaluation would need every rank's gparts). */
+  if (e->dom.nr_ranks > 1) return 0;
   int fresh = 1; /* every gpart's last force step was at ti */
   for (size_t i = 0; i < s->nr_gparts && fresh; i++)
     fresh = s->gparts[i].ti_begin == ti;

@@ -259,7 +259,9 @@ static int add_cell_tasks(struct engine *e, struct cell *T, int touched,
                           struct module_ends *ends) {
   const int active = T->local && cell_is_active_hydro(T, e->ti_current);
   const int end_type = e->hydro.limiter ? TASK_LIMITER : TASK_HYDRO_END_FORCE;
-  if (graph_add_cell_task(e, touched, TASK_SORT, T, &T->hydro.t_sort) ||
+  /* a foreign cell touched by gravity alone has no gas here this step */
+  const int sorted = touched && (T->local || T->t_drift >= 0);
+  if (graph_add_cell_task(e, sorted, TASK_SORT, T, &T->hydro.t_sort) ||
       graph_add_cell_task(e, active, TASK_GHOST, T, &T->hydro.t_ghost) ||
       graph_add_cell_task(e, T->local && touched && (e->hydro.limiter || active),
                           end_type, T, &T->hydro.t_limiter))

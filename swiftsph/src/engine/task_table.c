@@ -86,6 +86,8 @@ static const struct task_type_info table[TASK_TYPE_COUNT] = {
                         per_particle},
     [TASK_UNPACK_RHO] = {"unpack_rho", TASK_SCOPE_COMM, domain_task_unpack_rho,
                          per_particle},
+    [TASK_UNPACK_GPARTS] = {"unpack_gparts", TASK_SCOPE_COMM,
+                            domain_task_unpack_gparts, per_particle},
 };
 
 const struct task_type_info *task_type(int type) { return &table[type]; }

@@ -43,6 +43,8 @@ enum task_type {
    * densities (after its owner's ghost) made usable on this rank */
   TASK_UNPACK_XV,
   TASK_UNPACK_RHO,
+  /* MPI: a foreign cell's gparts (after its owner's drift): its multipoles */
+  TASK_UNPACK_GPARTS,
   TASK_TYPE_COUNT
 };
 

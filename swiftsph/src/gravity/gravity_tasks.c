@@ -93,20 +93,23 @@ static void cell_centre(const struct cell *c, double centre[3]) {
   for (int k = 0; k < 3; k++) centre[k] = c->loc[k] + 0.5 * c->width[k];
 }
 
-/* The leaf's part of the reset: the active gparts' accumulators. */
-static void reset_active_gparts(struct cell *c, integertime_t now) {
+/* The leaf's part of the reset: the active gparts' accumulators (unless
+ * `copies`: gparts received from their owner, who reset them), and the
+ * leaf's count and smallest a_grav_prev of them. */
+static void reset_active_gparts(struct cell *c, integertime_t now, int copies) {
   struct gravity_tensors *t = c->grav.tensors;
   for (int i = 0; i < c->grav.count; i++) {
     struct gpart *g = &c->grav.parts[i];
     if (!gpart_is_active(g, now)) continue;
-    const float a = sqrtf(g->a_grav[0] * g->a_grav[0] +
-                          g->a_grav[1] * g->a_grav[1] +
-                          g->a_grav[2] * g->a_grav[2]);
-    g->a_grav_prev = a;
-    g->a_grav[0] = g->a_grav[1] = g->a_grav[2] = 0.f;
-    g->potential = 0.f;
+    if (!copies) {
+      g->a_grav_prev = sqrtf(g->a_grav[0] * g->a_grav[0] +
+                             g->a_grav[1] * g->a_grav[1] +
+                             g->a_grav[2] * g->a_grav[2]);
+      g->a_grav[0] = g->a_grav[1] = g->a_grav[2] = 0.f;
+      g->potential = 0.f;
+    }
     t->nr_active++;
-    t->a_prev_min = a < t->a_prev_min ? a : t->a_prev_min;
+    t->a_prev_min = g->a_grav_prev < t->a_prev_min ? g->a_grav_prev : t->a_prev_min;
   }
 }
 
@@ -125,7 +128,7 @@ static void leaf_box(struct cell *c) {
     }
 }
 
-static void build_cell(struct cell *c, integertime_t now) {
+static void build_cell(struct cell *c, integertime_t now, int copies) {
   struct gravity_tensors *t = c->grav.tensors;
   double centre[3];
   cell_centre(c, centre);
@@ -133,7 +136,7 @@ static void build_cell(struct cell *c, integertime_t now) {
   t->nr_active = 0;
   t->a_prev_min = FLT_MAX;
   if (!c->split) {
-    reset_active_gparts(c, now);
+    reset_active_gparts(c, now, copies);
     gravity_p2m(&t->m, c->grav.parts, c->grav.count, centre);
     leaf_box(c);
     return;
@@ -147,7 +150,7 @@ static void build_cell(struct cell *c, integertime_t now) {
   for (int k = 0; k < 8; k++) {
     struct cell *p = c->progeny[k];
     if (!p) continue;
-    build_cell(p, now);
+    build_cell(p, now, copies);
     const struct gravity_tensors *pt = p->grav.tensors;
     children[n++] = &pt->m;
     t->nr_active += pt->nr_active;
@@ -166,7 +169,11 @@ static void build_cell(struct cell *c, integertime_t now) {
 void gravity_multipoles_build(const struct gravity_props *gp, struct cell *T,
                               integertime_t now) {
   (void)gp; /* the multipoles need no constant; kept for the task's form */
-  build_cell(T, now);
+  build_cell(T, now, 0);
+}
+
+void gravity_multipoles_build_below(struct cell *T, integertime_t now) {
+  for (int k = 0; T->split && k < 8; k++) build_cell(T->progeny[k], now, 1);
 }
 
 /* ---- the walks ---- */
@@ -372,19 +379,50 @@ static void nearest_image_shift(const struct space *s, const struct cell *ci,
   }
 }
 
+static double norm(const double v[3]) {
+  return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
+
+int gravity_cells_may_pair(const struct gravity_props *gp, const double dx[3],
+                           const double wi[3], const double wj[3]) {
+  const double di = norm(wi), dj = norm(wj);
+  /* the coms lie in their cells: at least this far apart */
+  const double r_min = norm(dx) - 0.5 * (di + dj);
+  if (gp->periodic && r_min > gp->r_cut_max * gp->r_s) return 0;
+  /* r_max is at most a cell's diagonal while its particles stay in it;
+   * half as much again for their drift before the next rebuild */
+  const double rho_sum = 1.5 * (di + dj);
+  return !(rho_sum < gp->theta_cr * r_min);
+}
+
+/* Two top cells on different MPI ranks whose particles no rank holds
+ * together (beyond gravity_cells_may_pair's reach) meet by their
+ * multipoles whatever the criterion says. */
+static int particles_apart(const struct gravity_props *gp, const struct cell *ci,
+                           const struct cell *cj, const double shift[3]) {
+  if (ci->top != ci || cj->top != cj || ci->owner == cj->owner) return 0;
+  double dx[3];
+  for (int k = 0; k < 3; k++)
+    dx[k] = ci->loc[k] + 0.5 * ci->width[k] - (cj->loc[k] + 0.5 * cj->width[k] + shift[k]);
+  return !gravity_cells_may_pair(gp, dx, ci->width, cj->width);
+}
+
 enum gravity_top_kind gravity_top_pair_kind(const struct gravity_props *gp,
                                             const struct space *s,
                                             const struct cell *ci,
                                             const struct cell *cj,
                                             double shift[3]) {
   nearest_image_shift(s, ci, cj, shift);
-  if (!ci->grav.count || !cj->grav.count) return GRAVITY_TOP_NONE;
   const struct gravity_tensors *ti = ci->grav.tensors, *tj = cj->grav.tensors;
+  /* the mass, not the count: a foreign cell that is no proxy here has
+   * its multipole (domain_share_top_tensors) but no particles */
+  if (!(ti->m.M[0] > 0.0) || !(tj->m.M[0] > 0.0)) return GRAVITY_TOP_NONE;
   double R[3];
   const double r2 = separation(ti, tj, shift, R);
   if (beyond_cut(gp, ti, tj, shift, r2)) return GRAVITY_TOP_NONE;
-  return gravity_mac_accept(gp, ti, tj, r2) ? GRAVITY_TOP_LONG_RANGE
-                                            : GRAVITY_TOP_PAIR;
+  return gravity_mac_accept(gp, ti, tj, r2) || particles_apart(gp, ci, cj, shift)
+             ? GRAVITY_TOP_LONG_RANGE
+             : GRAVITY_TOP_PAIR;
 }
 
 void gravity_long_range(const struct gravity_props *gp, const struct space *s,

@@ -45,6 +45,21 @@ void gravity_tensors_free(struct space *s);
 void gravity_multipoles_build(const struct gravity_props *gp, struct cell *T,
                               integertime_t now);
 
+/* The same below T only, for a foreign top cell's gparts as its owner
+ * sent them (already reset: only counted): T's own tensors are left as
+ * they are (shared by its owner, other tasks read them meanwhile). */
+void gravity_multipoles_build_below(struct cell *T, integertime_t now);
+
+/* Whether two top cells of widths wi and wj whose centres are dx apart
+ * (nearest periodic image) may need each other's particles, i.e. their
+ * multipoles may fail the geometric criterion (theta_cr) while their
+ * particles stay in them (and drift half a diagonal more before the next
+ * rebuild), within a periodic box's cut-off.  The MPI domains copy the
+ * particles of such foreign cells (domain/exchange.c); two cells of
+ * different ranks beyond this reach always meet by their multipoles. */
+int gravity_cells_may_pair(const struct gravity_props *gp, const double dx[3],
+                           const double wi[3], const double wj[3]);
+
 enum gravity_top_kind {
   GRAVITY_TOP_NONE,      /* no interaction (empty, or the mesh's alone) */
   GRAVITY_TOP_PAIR,      /* a pair task walks both trees */
@@ -52,10 +67,11 @@ enum gravity_top_kind {
 };
 
 /* How distinct top cells ci and cj interact this step (symmetric in ci,
- * cj): NONE when either has no gparts or, with gp->periodic, their
+ * cj): NONE when either has no mass or, with gp->periodic, their
  * particles are all farther apart than r_cut_max r_s (the same test as the
  * walks'); LONG_RANGE when
- * their top multipoles pass gravity_mac_accept; else PAIR.  Sets shift to
+ * their top multipoles pass gravity_mac_accept, or when they are top cells
+ * of different MPI ranks beyond gravity_cells_may_pair's reach; else PAIR.  Sets shift to
  * what is added to cj's positions to bring its nearest periodic image next
  * to ci (zero unless s->periodic).  Reads only what multipoles_build wrote,
  * so it answers the same all step; call it after both are built. */

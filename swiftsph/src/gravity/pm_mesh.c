@@ -361,8 +361,13 @@ static void store_field(struct pm_mesh *m, int component) {
     }
 }
 
-int pm_mesh_compute(struct pm_mesh *mesh, const struct gpart *g, size_t count,
-                    struct sph_error *e) {
+double *pm_mesh_density(struct pm_mesh *mesh, size_t *n) {
+  *n = grid_doubles(mesh->side);
+  return mesh->grid;
+}
+
+int pm_mesh_assign(struct pm_mesh *mesh, const struct gpart *g, size_t count,
+                   struct sph_error *e) {
   memset(mesh->grid, 0, grid_doubles(mesh->side) * sizeof(double));
   for (size_t p = 0; p < count; p++) {
     if (!position_is_finite(&g[p]))
@@ -371,6 +376,17 @@ int pm_mesh_compute(struct pm_mesh *mesh, const struct gpart *g, size_t count,
                       g[p].x[0], g[p].x[1], g[p].x[2]);
     assign_mass(mesh, &g[p]);
   }
+  return 0;
+}
+
+int pm_mesh_compute(struct pm_mesh *mesh, const struct gpart *g, size_t count,
+                    struct sph_error *e) {
+  if (pm_mesh_assign(mesh, g, count, e)) return -1;
+  pm_mesh_solve(mesh);
+  return 0;
+}
+
+void pm_mesh_solve(struct pm_mesh *mesh) {
   fftw_execute(mesh->forward);
   apply_green(mesh);
   for (int c = 0; c < FIELDS; c++) {
@@ -378,7 +394,6 @@ int pm_mesh_compute(struct pm_mesh *mesh, const struct gpart *g, size_t count,
     fftw_execute(mesh->backward);
     store_field(mesh, c);
   }
-  return 0;
 }
 
 static void interpolate_one(const struct pm_mesh *m, struct gpart *g) {

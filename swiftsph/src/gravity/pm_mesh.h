@@ -59,6 +59,14 @@ int pm_mesh_create(struct pm_mesh **mesh, int side, const double box[3],
 int pm_mesh_compute(struct pm_mesh *mesh, const struct gpart *g, size_t count,
                     struct sph_error *e);
 
+/* pm_mesh_compute in two halves, for gparts spread over MPI ranks: each
+ * rank assigns its own (pm_mesh_assign: the same checks), the ranks sum
+ * the density grid (pm_mesh_density: its n doubles), and each solves. */
+int pm_mesh_assign(struct pm_mesh *mesh, const struct gpart *g, size_t count,
+                   struct sph_error *e);
+double *pm_mesh_density(struct pm_mesh *mesh, size_t *n);
+void pm_mesh_solve(struct pm_mesh *mesh);
+
 /* Adds the long-range acceleration and potential of the last
  * pm_mesh_compute, PCS-interpolated, to a_grav and potential of each gpart
  * of g[0..count) that is active at `now` (gpart_is_active); others are

@@ -58,9 +58,11 @@ void space_free_cells(struct space *s) {
   s->nr_cells = 0;
   free(s->foreign_parts);
   free(s->foreign_xparts);
+  free(s->foreign_gparts);
   s->foreign_parts = NULL;
   s->foreign_xparts = NULL;
-  s->nr_foreign = 0;
+  s->foreign_gparts = NULL;
+  s->nr_foreign = s->nr_foreign_gparts = 0;
 }
 
 void cell_visit(struct cell *c, void (*fn)(struct cell *, void *), void *ctx) {
@@ -141,6 +143,26 @@ static double gravity_top_cells(double nr_gparts, int periodic) {
 
 /* The grid from every rank's particles: the largest support and the
  * number of gparts are reduced over the ranks. */
+/* At least one top cell per rank: the axis of the widest cells gets one
+ * more until there are as many cells as ranks (a gravity-only run of few
+ * particles has a grid of one cell otherwise), as long as the cells stay
+ * wider than the largest kernel support. */
+static int one_cell_per_rank(struct space *s, int nr_ranks, double support,
+                             struct sph_error *e) {
+  while ((long long)s->cdim[0] * s->cdim[1] * s->cdim[2] < nr_ranks) {
+    int d = 0;
+    for (int k = 1; k < 3; k++)
+      if (s->dim[k] / s->cdim[k] > s->dim[d] / s->cdim[d]) d = k;
+    if (s->dim[d] / (s->cdim[d] + 1) < support)
+      return sph_fail(e, "%d MPI ranks need as many top cells, but the largest "
+                      "kernel support %g allows only %d x %d x %d: use fewer "
+                      "ranks", nr_ranks, support / SPACE_REBUILD_MARGIN,
+                      s->cdim[0], s->cdim[1], s->cdim[2]);
+    s->cdim[d]++;
+  }
+  return 0;
+}
+
 static int choose_top_grid(struct space *s, const struct domain *dom,
                            struct sph_error *e) {
   double global[2] = {max_h(s->parts, s->nr_parts), (double)s->nr_gparts};
@@ -159,7 +181,7 @@ static int choose_top_grid(struct space *s, const struct domain *dom,
                       support / SPACE_REBUILD_MARGIN, d, s->dim[d],
                       SPACE_MIN_PERIODIC_CELLS, support);
   }
-  return 0;
+  return one_cell_per_rank(s, dom->nr_ranks, support, e);
 }
 
 /* Reorders the n elements of `size` bytes at base by key (0 .. nr_keys-1),
@@ -300,22 +322,32 @@ static int sort_by_top(const struct space *s, struct part *parts,
 
 /* The top cells over this rank's particles and, for the foreign cells,
  * the proxies' copies (domain/domain.h); owner NULL: one rank. */
+/* The gparts (n) ordered by top cell, first[] each cell's start. */
+static int sort_gparts_by_top(const struct space *s, struct gpart *gparts, size_t n,
+                              size_t *first) {
+  int *key = malloc((n + 1) * sizeof *key);
+  if (!key) return -1;
+  for (size_t g = 0; g < n; g++) key[g] = space_top_index(s, gparts[g].x);
+  int rc = counting_sort(gparts, sizeof *gparts, n, key, s->nr_top, first);
+  free(key);
+  return rc;
+}
+
 static int build_top_cells(struct space *s, const int *owner, int rank) {
   s->nr_top = s->cdim[0] * s->cdim[1] * s->cdim[2];
   s->top = calloc(s->nr_top, sizeof *s->top);
-  int *gkey = malloc((s->nr_gparts + 1) * sizeof *gkey);
   size_t *first = malloc((s->nr_top + 1) * sizeof *first);
   size_t *ffirst = malloc((s->nr_top + 1) * sizeof *ffirst);
-  size_t *gfirst = calloc(s->nr_top + 1, sizeof *gfirst);
+  size_t *gfirst = malloc((s->nr_top + 1) * sizeof *gfirst);
+  size_t *fgfirst = malloc((s->nr_top + 1) * sizeof *fgfirst);
   int rc = -1;
-  if (!s->top || !gkey || !first || !ffirst || !gfirst) goto out;
+  if (!s->top || !first || !ffirst || !gfirst || !fgfirst) goto out;
   double w[3];
   for (int d = 0; d < 3; d++) w[d] = s->dim[d] / s->cdim[d];
-  for (size_t g = 0; g < s->nr_gparts; g++) gkey[g] = space_top_index(s, s->gparts[g].x);
   if (sort_by_top(s, s->parts, s->xparts, s->nr_parts, first) ||
       sort_by_top(s, s->foreign_parts, s->foreign_xparts, s->nr_foreign, ffirst) ||
-      counting_sort(s->gparts, sizeof *s->gparts, s->nr_gparts, gkey, s->nr_top,
-                    gfirst))
+      sort_gparts_by_top(s, s->gparts, s->nr_gparts, gfirst) ||
+      sort_gparts_by_top(s, s->foreign_gparts, s->nr_foreign_gparts, fgfirst))
     goto out;
   for (int i = 0; i < s->cdim[0]; i++)
     for (int j = 0; j < s->cdim[1]; j++)
@@ -335,16 +367,18 @@ static int build_top_cells(struct space *s, const int *owner, int rank) {
         c->hydro.parts = parts ? parts + f[id] : NULL;
         c->hydro.xparts = xparts ? xparts + f[id] : NULL;
         c->hydro.count = (int)(f[id + 1] - f[id]);
-        c->grav.parts = s->gparts ? s->gparts + gfirst[id] : NULL;
-        c->grav.count = (int)(gfirst[id + 1] - gfirst[id]);
+        struct gpart *gparts = c->local ? s->gparts : s->foreign_gparts;
+        const size_t *g = c->local ? gfirst : fgfirst;
+        c->grav.parts = gparts ? gparts + g[id] : NULL;
+        c->grav.count = (int)(g[id + 1] - g[id]);
         c->top = c;
       }
   rc = 0;
 out:
-  free(gkey);
   free(first);
   free(ffirst);
   free(gfirst);
+  free(fgfirst);
   return rc;
 }
 
@@ -352,8 +386,11 @@ int space_rebuild(struct space *s, struct domain *d, struct sph_error *e) {
   space_free_cells(s);
   if (wrap_or_bound(s, d)) return sph_fail(e, "MPI: cannot reduce the particles' extent");
   if (choose_top_grid(s, d, e)) return -1;
-  s->nr_top = s->cdim[0] * s->cdim[1] * s->cdim[2];
-  if (domain_distribute(d, s, e)) return -1;
+  s->nr_top = s->cdim[0] * s->cdim[1] * s->cdim[2]; /* no cells yet */
+  if (domain_distribute(d, s, e)) {
+    s->nr_top = 0;
+    return -1;
+  }
   s->max_depth = 0;
   if (build_top_cells(s, d->nr_ranks > 1 ? d->owner : NULL, d->rank))
     return sph_fail(e, "out of memory building cells");
@@ -368,6 +405,7 @@ int space_rebuild(struct space *s, struct domain *d, struct sph_error *e) {
   }
   for (size_t g = 0; g < s->nr_gparts; g++)
     memset(s->gparts[g].x_diff_rebuild, 0, sizeof s->gparts[g].x_diff_rebuild);
+  if (domain_note_cells(d, s)) return sph_fail(e, "out of memory noting the cells");
   return 0;
 }
 
@@ -390,6 +428,20 @@ integertime_t cell_update_ti_end_min(struct cell *c) {
   c->grav.ti_end_min = grav;
   c->ti_end_min = hydro < grav ? hydro : grav;
   return c->ti_end_min;
+}
+
+void cell_update_hydro_ti_end_min(struct cell *c) {
+  integertime_t hydro = INT64_MAX;
+  if (c->split) {
+    for (int k = 0; k < 8; k++) {
+      cell_update_hydro_ti_end_min(c->progeny[k]);
+      if (c->progeny[k]->hydro.ti_end_min < hydro) hydro = c->progeny[k]->hydro.ti_end_min;
+    }
+  } else {
+    for (int i = 0; i < c->hydro.count; i++)
+      if (c->hydro.parts[i].ti_end < hydro) hydro = c->hydro.parts[i].ti_end;
+  }
+  c->hydro.ti_end_min = hydro;
 }
 
 float cell_update_h_max(struct cell *c) {

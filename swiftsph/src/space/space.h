@@ -24,6 +24,8 @@ struct space {
   struct part *foreign_parts;
   struct xpart *foreign_xparts;
   size_t nr_foreign;
+  struct gpart *foreign_gparts;
+  size_t nr_foreign_gparts;
   struct gpart *gparts;   /* every massive particle when gravity is on:
                              one per gas particle (gpart.part links it)
                              and the dark matter (NULL without gravity) */
@@ -93,6 +95,10 @@ float cell_update_h_max(struct cell *c);
 /* Recomputes ti_end_min of c and every cell below from the particles' step
  * ends (after time steps change them); returns c's. */
 integertime_t cell_update_ti_end_min(struct cell *c);
+
+/* The same for the gas's hydro.ti_end_min alone (a foreign cell's gas
+ * arrives while its gparts may still be arriving). */
+void cell_update_hydro_ti_end_min(struct cell *c);
 
 /* Frees the cells and the foreign particles (not the local ones). */
 void space_free_cells(struct space *s);
