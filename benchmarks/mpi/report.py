@@ -39,14 +39,19 @@ def cell(x, fmt):
 def table(scene, values):
     print(f"\n## {scene}\n")
     base = median(values, "1x2", "process_s")
-    print("\n| configuration | process s (median) | / 1x2 | steps | imbalance | idle share | MB per step |")
-    print("|---|---|---|---|---|---|---|")
+    print("\n| configuration | process s (median) | / 1x2 | set-up s | steps s | waits and outputs s | steps | imbalance | idle share | MB per step |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for config, name in CONFIGS:
         s = median(values, config, "process_s")
         if s is None:
             continue
         ratio = s / base if base else None
+        wall = median(values, config, "wall_s")
+        steps_s = median(values, config, "steps_s")
         print(f"| {name} | {s:.1f} | {cell(ratio, '.2f')} | "
+              f"{cell(s - wall if wall is not None else None, '.1f')} | "
+              f"{cell(steps_s, '.1f')} | "
+              f"{cell(wall - steps_s if wall is not None and steps_s is not None else None, '.1f')} | "
               f"{cell(median(values, config, 'steps'), '.0f')} | "
               f"{cell(median(values, config, 'imbalance'), '.3f')} | "
               f"{cell(median(values, config, 'idle_share'), '.3f')} | "
@@ -68,6 +73,10 @@ def main(argv):
             print(f"- {line.strip()}")
     for scene, v in values.items():
         table(scene, v)
+    print("\nset-up: the process's time before the first step (the scene, "
+          "the first rebuild); steps: rank 0's steps (timesteps.txt); waits and "
+          "outputs: the rest of the run (snapshots, statistics, and rank 0 "
+          "waiting in the end-of-step reductions for a slower rank).")
     print("\nimbalance: (max - min) / mean of the ranks' busy thread time in each "
           "dumped step, averaged; idle share: the thread time outside tasks "
           "(waiting for messages, dependencies, conflicts; MPI send/recv "

@@ -1,7 +1,12 @@
 """run_metrics.py - the metrics of one run of benchmarks/run-mpi.sh.
 
 Prints `metric value` lines for the run in DIR: process_s and peak_rss_mb
-(timed_run.py's result.txt), wall_s and steps (swiftsph's last line),
+(timed_run.py's result.txt), wall_s and steps (swiftsph's last line:
+wall_s runs from the end of the set-up to the end of the run), steps_s
+(the steps' own times in timesteps.txt: rank 0's, from the start of its
+step's rebuild and graph to the end of its tasks; what wall_s has beyond
+them is the outputs and, on several ranks, rank 0 waiting in the
+end-of-step reductions for the others),
 messages and mb_per_step (the summary line of a run on several ranks), and
 from the task dumps in DIR (task_dump-stepS.dat, or one
 task_dump_MPI-stepS.rankR.dat per rank):
@@ -58,6 +63,9 @@ def main(argv):
     if not m:
         raise SystemExit(f"{d}/run.log lacks swiftsph's last line")
     print(f"steps {m.group(1)}\nwall_s {m.group(2)}")
+    with open(os.path.join(d, "timesteps.txt")) as f:
+        ms = sum(float(l.split()[12]) for l in f if l.strip() and not l.startswith("#"))
+    print(f"steps_s {ms / 1e3:.3f}")
     m = re.search(r"the steps sent (\d+) messages, ([0-9.e+]+) MB \(([0-9.e+]+) MB per step\)", log)
     if m:
         print(f"messages {m.group(1)}\nmb_per_step {m.group(3)}")

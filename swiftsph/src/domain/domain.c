@@ -40,7 +40,9 @@ void domain_free(struct domain *d) {
   free(d->cell_cost);
   free(d->pair_cost);
   free(d->cell_first);
+  free(d->pending_owner);
   d->cell_first = NULL;
+  d->pending_owner = NULL;
   d->cell_cost = d->pair_cost = NULL;
   d->owner = NULL;
   d->send_to = NULL;

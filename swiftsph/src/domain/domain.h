@@ -78,6 +78,7 @@ struct domain {
   double *cell_cost, *pair_cost; /* the weights of the next partition:
                                     per top cell, per cell and neighbour
                                     slot (partition.h) */
+  int *pending_owner;   /* that partition, made when it was asked for */
 
   /* per top cell: the ranks its proxies go to (bit r, up to 64 ranks
    * per word; nr_words words per cell) */
@@ -142,6 +143,14 @@ void domain_share(const struct domain *d, size_t n, size_t *first,
  * neighbouring cells.  Collective. */
 int domain_distribute(struct domain *d, struct space *s, struct sph_error *err);
 
+/* Makes the partition of the measured costs (cell_cost, pair_cost) for
+ * the current grid, to be taken at the next rebuild: returns 1, or 0 when
+ * it is the partition the ranks have (nothing would move), -1 on failure.
+ * With repartition_type memory the partition waits for the rebuild's
+ * counts: 1.  Collective. */
+int domain_plan_repartition(struct domain *d, const struct space *s,
+                            struct sph_error *err);
+
 /* After a step (repartition.c): whether the ranks' task times differ by
  * more than DomainDecomposition:trigger; if so the step's task times are
  * kept as the weights of a new partition and repartition_due is set (the
@@ -190,11 +199,11 @@ void domain_pack_rho(struct engine *e, struct cell *T);
  * MPI_Allgatherv), so that far cells need no particles.  Collective. */
 int domain_share_top_tensors(struct engine *e, struct sph_error *err);
 
-/* Whether gravity's pair tasks join top cells a and b this step (their
- * top multipoles fail the criterion, both have gparts, one is active):
- * then b's owner sends its gparts to a's, and the other way round. */
-int domain_gravity_pair(const struct engine *e, const struct cell *a,
-                        const struct cell *b);
+/* Whether the active gparts of top cell `sink` need the gparts of top
+ * cell `source` this step (their top multipoles fail the criterion):
+ * then, across ranks, source's owner sends them to sink's. */
+int domain_gravity_needs(const struct engine *e, const struct cell *sink,
+                         const struct cell *source);
 
 /* After domain_share_top_tensors: the gparts of the foreign top cells
  * that local pair tasks need this step come from their owners, and their

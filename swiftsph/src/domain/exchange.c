@@ -68,16 +68,13 @@ static int count_edges(const struct space *s, const double *count, double **edge
   return 0;
 }
 
-/* A new partition, made on rank 0 and broadcast: every rank must hold the
- * same.  count[c]: the particles of top cell c over all ranks. */
-static int partition(struct domain *d, const struct space *s,
-                     const double *count, struct sph_error *err) {
-  const int repartition = d->repartition_due && same_grid(d, s);
-  int *owner = realloc(d->owner, (size_t)s->nr_top * sizeof *owner);
-  if (!owner) return sph_fail(err, "out of memory for the domain partition");
-  d->owner = owner;
-  d->nr_owned = s->nr_top;
-  memcpy(d->cdim, s->cdim, sizeof d->cdim);
+/* A partition of the grid into owner[], made on rank 0 and broadcast:
+ * every rank must hold the same.  By the measured costs when
+ * `by_costs` (and repartition_type wants them), else as initial_type
+ * says; count[c]: the particles of top cell c over all ranks. */
+static int make_partition(const struct domain *d, const struct space *s,
+                          const double *count, int by_costs, int *owner,
+                          struct sph_error *err) {
   int rc = 0;
   if (d->rank == 0) {
     const struct partition_grid g = {{s->cdim[0], s->cdim[1], s->cdim[2]},
@@ -85,18 +82,18 @@ static int partition(struct domain *d, const struct space *s,
     const enum domain_repartition r = d->repartition;
     double *edges = NULL;
     struct weights w = {count, NULL};
-    if (repartition && r != DOMAIN_REPARTITION_MEMORY) {
+    if (by_costs && r != DOMAIN_REPARTITION_MEMORY) {
       w.cells = r == DOMAIN_REPARTITION_EDGECOSTS ? NULL : d->cell_cost;
       w.edges = r == DOMAIN_REPARTITION_TIMECOSTS ? NULL : d->pair_cost;
-    } else if (!repartition && d->initial == DOMAIN_INITIAL_REGION) {
+    } else if (!by_costs && d->initial == DOMAIN_INITIAL_REGION) {
       w.cells = NULL;
-    } else if (!repartition && d->initial == DOMAIN_INITIAL_EDGEMEMORY) {
+    } else if (!by_costs && d->initial == DOMAIN_INITIAL_EDGEMEMORY) {
       rc = count_edges(s, count, &edges);
       w.edges = edges;
     }
     if (rc) {
       rc = sph_fail(err, "out of memory for the partition's weights");
-    } else if (!repartition && d->initial == DOMAIN_INITIAL_GRID) {
+    } else if (!by_costs && d->initial == DOMAIN_INITIAL_GRID) {
       const int *blocks = d->initial_grid[0] ? d->initial_grid : NULL;
       rc = partition_by_grid(&g, d->nr_ranks, blocks, owner, err);
     } else {
@@ -106,8 +103,50 @@ static int partition(struct domain *d, const struct space *s,
   }
   if (domain_agree(d, rc, err)) return -1;
   MPI_Bcast(owner, s->nr_top, MPI_INT, 0, d->comm);
+  return 0;
+}
+
+/* The partition of a rebuild that needs one: the pending repartition
+ * when it was made for this grid, else a new one from the counts. */
+static int partition(struct domain *d, const struct space *s,
+                     const double *count, struct sph_error *err) {
+  const int pending = d->pending_owner && same_grid(d, s);
+  int *owner = pending ? d->pending_owner : malloc((size_t)s->nr_top * sizeof *owner);
+  if (!owner) return sph_fail(err, "out of memory for the domain partition");
+  if (!pending) {
+    free(d->pending_owner);
+    if (make_partition(d, s, count, d->repartition_due && same_grid(d, s), owner, err)) {
+      free(owner);
+      d->pending_owner = NULL;
+      return -1;
+    }
+  }
+  d->pending_owner = NULL;
+  free(d->owner);
+  d->owner = owner;
+  d->nr_owned = s->nr_top;
+  memcpy(d->cdim, s->cdim, sizeof d->cdim);
   d->repartition_due = 0;
   return 0;
+}
+
+int domain_plan_repartition(struct domain *d, const struct space *s,
+                            struct sph_error *err) {
+  free(d->pending_owner);
+  d->pending_owner = NULL;
+  if (d->repartition == DOMAIN_REPARTITION_MEMORY) return 1; /* counts: at the rebuild */
+  int *owner = malloc((size_t)s->nr_top * sizeof *owner);
+  if (domain_agree(d, owner ? 0 : -1, err) ||
+      make_partition(d, s, NULL, 1, owner, err)) {
+    free(owner);
+    return -1;
+  }
+  if (!memcmp(owner, d->owner, (size_t)s->nr_top * sizeof *owner)) {
+    free(owner);
+    return 0;
+  }
+  d->pending_owner = owner;
+  return 1;
 }
 
 /* After a new partition: how evenly the ranks hold the particles (gas

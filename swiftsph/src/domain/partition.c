@@ -99,14 +99,23 @@ static int choose_factors(const int cdim[3], int nr_ranks, int p[3]) {
   return best == LLONG_MAX ? -1 : 0;
 }
 
-int partition_by_grid(const struct partition_grid *g, int nr_ranks,
-                      const int blocks[3], int *owner, struct sph_error *err) {
+/* The grid's cell count when a partition of it into nr_ranks can be
+ * asked for, else -1 with err set. */
+static long long checked_cells(const struct partition_grid *g, int nr_ranks,
+                               const int *owner, struct sph_error *err) {
   const long long n = grid_cells(g, err);
   if (n < 0) return -1;
   if (!owner) return sph_fail(err, "partition: no owner array given");
   if (nr_ranks < 1 || nr_ranks > n)
     return sph_fail(err, "partition: %d ranks for a grid of %lld cells (need 1 to %lld)",
                     nr_ranks, n, n);
+  return n;
+}
+
+int partition_by_grid(const struct partition_grid *g, int nr_ranks,
+                      const int blocks[3], int *owner, struct sph_error *err) {
+  const long long n = checked_cells(g, nr_ranks, owner, err);
+  if (n < 0) return -1;
   int p[3];
   if (blocks) {
     if ((long long)blocks[0] * blocks[1] * blocks[2] != nr_ranks ||
@@ -320,12 +329,8 @@ static const char *metis_status(int status) {
 int partition_by_metis(const struct partition_grid *g, int nr_ranks,
                        const double *vertex_weight, const double *edge_weight,
                        int *owner, struct sph_error *err) {
-  const long long n = grid_cells(g, err);
+  const long long n = checked_cells(g, nr_ranks, owner, err);
   if (n < 0) return -1;
-  if (!owner) return sph_fail(err, "partition: no owner array given");
-  if (nr_ranks < 1 || nr_ranks > n)
-    return sph_fail(err, "partition: %d ranks for a grid of %lld cells (need 1 to %lld)",
-                    nr_ranks, n, n);
   if (nr_ranks == 1) {
     for (long long c = 0; c < n; c++) owner[c] = 0;
     return 0;

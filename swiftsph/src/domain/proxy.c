@@ -22,14 +22,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "domain/domain.h"
-#include "engine/engine.h"
+#include "domain/messages.h"
 #include "engine/physics_module.h"
 #include "engine/task_types.h"
-#include "domain/messages.h"
 
 enum { SEND_XV = 1, SEND_RHO = 2 };
-
 
 /* Whether a hydro pair task joins top cells a and b this step. */
 static int pair_works(const struct engine *e, const struct cell *a,

@@ -6,9 +6,11 @@
  * far cells' multipoles from them, and the pair kinds of top cells
  * (gravity_top_pair_kind) come out the same on every rank.  When local
  * pair tasks meet a foreign top cell F (their top multipoles fail the
- * criterion, one of the two active), F's owner sends F's gparts, and
+ * criterion, the local one active), F's owner sends F's gparts, and
  * this rank receives them straight into F's proxy slice; the unpack then
- * builds F's multipoles below its top (the top's came with the others).
+ * builds F's multipoles below its top (the top's came with the others)
+ * and makes F a source only: a pair across ranks runs on both, each
+ * computing the forces on its own cell.
  * This happens in a graph of its own before the step's graph is built
  * (domain_exchange_gparts), since the step's gravity tasks are chosen
  * from the multipoles of the cells they meet, foreign ones too - the
@@ -72,11 +74,12 @@ static int active(const struct engine *e, const struct cell *T) {
   return T->grav.count && cell_is_active_gravity(T, e->ti_current);
 }
 
-int domain_gravity_pair(const struct engine *e, const struct cell *a,
-                        const struct cell *b) {
+int domain_gravity_needs(const struct engine *e, const struct cell *sink,
+                         const struct cell *source) {
   double shift[3];
-  return a != b && a->grav.count && b->grav.count && (active(e, a) || active(e, b)) &&
-         gravity_top_pair_kind(&e->grav, &e->space, a, b, shift) == GRAVITY_TOP_PAIR;
+  return sink != source && source->grav.count && active(e, sink) &&
+         gravity_top_pair_kind(&e->grav, &e->space, sink, source, shift) ==
+             GRAVITY_TOP_PAIR;
 }
 
 /* Foreign top cell T, whose gparts local pair tasks need: the receive
@@ -91,8 +94,19 @@ static int add_receive(struct engine *e, struct cell *T) {
   return recv < 0 || unpack < 0 || graph_depend(e, recv, unpack);
 }
 
+/* A foreign cell is a source only: its forces are its owner's to
+ * compute.  No gpart or cell of it counts as active here, so the walks
+ * give it nothing (the opening criterion keeps its a_prev_min: the
+ * decisions stay one process's). */
+static void as_source(struct cell *c) {
+  c->grav.tensors->nr_active = 0;
+  for (int i = 0; i < c->grav.count; i++) c->grav.parts[i].ti_end = -1;
+  for (int k = 0; c->split && k < 8; k++) as_source(c->progeny[k]);
+}
+
 void domain_task_unpack_gparts(struct engine *e, const struct task_args *a) {
   gravity_multipoles_build_below(a->ci, e->ti_current);
+  as_source(a->ci);
 }
 
 /* The sends of local top cell T's gparts to every rank whose pair tasks
@@ -105,7 +119,7 @@ static int add_sends(struct engine *e, struct cell *T) {
     if (r == d->rank) continue;
     int needed = 0;
     for (int f = 0; f < s->nr_top && !needed; f++)
-      needed = s->top[f].owner == r && domain_gravity_pair(e, T, &s->top[f]);
+      needed = s->top[f].owner == r && domain_gravity_needs(e, &s->top[f], T);
     if (!needed) continue;
     qsched_task_t send = qsched_addsend(e->sched, T->grav.parts, T->grav.count,
                                         d->gpart_type, r, message_tag(c, KIND_GPARTS),
@@ -131,7 +145,7 @@ int domain_exchange_gparts(struct engine *e, struct sph_error *err) {
     }
     int needed = 0;
     for (int l = 0; l < s->nr_top && !needed; l++)
-      needed = s->top[l].local && domain_gravity_pair(e, &s->top[l], T);
+      needed = s->top[l].local && domain_gravity_needs(e, &s->top[l], T);
     if (needed) rc = add_receive(e, T);
   }
   if (rc) return sph_fail(err, "out of memory for the gparts' messages");

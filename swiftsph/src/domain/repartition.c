@@ -112,8 +112,12 @@ int domain_check_balance(struct engine *e, struct sph_error *err) {
   if (domain_sum_doubles(d, d->cell_cost, nr_top) ||
       domain_sum_doubles(d, d->pair_cost, nr_top * PARTITION_NEIGHBOURS))
     return sph_fail(err, "MPI: cannot sum the cells' costs");
-  d->repartition_due = 1;
   d->last_repartition = e->step;
+  /* a partition the granularity of the cells cannot better (a dense
+   * cluster in one cell) would only cost a rebuild */
+  const int changes = domain_plan_repartition(d, &e->space, err);
+  if (changes <= 0) return changes;
+  d->repartition_due = 1;
   if (d->rank == 0) {
     if (d->trigger >= 2)
       printf("[swiftsph] step %lld: repartitioning (every %g steps)\n", e->step,

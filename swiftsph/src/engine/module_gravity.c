@@ -79,7 +79,7 @@ static void mark_touched(const struct engine *e, char *touched) {
       continue;
     }
     for (int l = 0; l < s->nr_top && !touched[t]; l++)
-      touched[t] = s->top[l].local && domain_gravity_pair(e, &s->top[l], T);
+      touched[t] = s->top[l].local && domain_gravity_needs(e, &s->top[l], T);
   }
 }
 
@@ -137,8 +137,13 @@ static int add_interaction_task(struct engine *e, int type, struct cell *ci,
  * whose multipoles are accepted (their long-range tasks do it), the
  * children's pairs when the cells are not accepted and large, else one
  * pair task. */
+/* Whether c's active gparts are this rank's to give forces to. */
+static int local_sink(const struct engine *e, const struct cell *c) {
+  return c->top->local && active(e, c);
+}
+
 static int add_pairs(struct engine *e, struct cell *ci, struct cell *cj) {
-  if (!ci->grav.count || !cj->grav.count || (!active(e, ci) && !active(e, cj)))
+  if (!ci->grav.count || !cj->grav.count || (!local_sink(e, ci) && !local_sink(e, cj)))
     return 0;
   double shift[3];
   enum gravity_top_kind kind = gravity_top_pair_kind(&e->grav, &e->space, ci, cj, shift);
