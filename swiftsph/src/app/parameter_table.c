@@ -190,8 +190,8 @@ static const struct param_spec table[] = {
      "only (timecosts); none: keep the first partition"},
     {"DomainDecomposition:trigger", PARAM_DOUBLE, "0.05", POSITIVE, NULL,
      "below 1: repartition when (max - min) / mean of the ranks' task times "
-     "in a step exceeds it; 2 or more: every this many steps (either at a "
-     "step that updates minfrac of the particles)"},
+     "since the last repartition exceeds it; 2 or more: every this many "
+     "steps (either at a step that updates minfrac of the particles)"},
     {"DomainDecomposition:minfrac", PARAM_DOUBLE, "0.95", 0.5, 1, NULL,
      "fraction of the particles a step must update for its task times to "
      "decide and weigh a repartition (above 0.5)"},

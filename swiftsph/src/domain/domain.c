@@ -41,6 +41,10 @@ void domain_free(struct domain *d) {
   free(d->pair_cost);
   free(d->cell_first);
   free(d->pending_owner);
+  free(d->acc_cell);
+  free(d->acc_pair);
+  d->acc_cell = d->acc_pair = NULL;
+  d->acc_cells = 0;
   d->cell_first = NULL;
   d->pending_owner = NULL;
   d->cell_cost = d->pair_cost = NULL;

@@ -79,6 +79,9 @@ struct domain {
                                     per top cell, per cell and neighbour
                                     slot (partition.h) */
   int *pending_owner;   /* that partition, made when it was asked for */
+  double *acc_cell, *acc_pair, acc_busy; /* this rank's task times since the
+                                            last repartition (repartition.c) */
+  int acc_cells;        /* the top cells they are for (0: none yet) */
 
   /* per top cell: the ranks its proxies go to (bit r, up to 64 ranks
    * per word; nr_words words per cell) */
