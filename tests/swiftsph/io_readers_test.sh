@@ -37,7 +37,7 @@ MPLCONFIGDIR="$work/matplotlib" "$python" "$here/readers_check.py" --dm-only \
 # with the box's lower corner away from 0, which yt cuts and swiftsimio's
 # masks refuse: issue 18).
 MPLCONFIGDIR="$work/matplotlib" "$python" "$here/readers_check.py" --runs \
-  "$work"/runs/{sedov,mixed,evrard,uniform,sod,noh,gresho,kelvin-helmholtz,square,high-mach-sod,clustered-box}/*_[0-9][0-9][0-9][0-9].hdf5 ||
+  "$work"/runs/{sedov,sedov-2ranks,mixed,mixed-2ranks,evrard,uniform,sod,noh,gresho,kelvin-helmholtz,square,high-mach-sod,clustered-box}/*_[0-9][0-9][0-9][0-9].hdf5 ||
   runs=$?
 # All skipped (77) or all passed: that status; any failure: 1.
 if [[ "$both" = "$dm_only" && "$both" = "$runs" ]]; then exit "$both"; fi

@@ -12,10 +12,14 @@ Writes, each into its own folder of OUTDIR with its .xmf series:
            lower corner, not at 0)
   SCENE/   every other built-in scene (OTHER_SCENES), at about the
            smallest resolution the scene accepts, to t = 0.01
+  sedov-2ranks/, mixed-2ranks/
+           sedov and mixed again, on 2 MPI ranks (mpiexec from PATH): one
+           snapshot of every rank's particles, which rank 0 writes
 Prints each folder's snapshots.  Exit status 1 when a run fails, 77
 without numpy and h5py (needed for the IC file).
 """
 import os
+import shutil
 import subprocess
 import sys
 
@@ -92,10 +96,18 @@ def write_mixed_ics(path):
         d["ParticleIDs"] = np.arange(len(gas) + 1, len(gas) + len(dm) + 1)
 
 
-def run(program, directory, args):
+def run(program, directory, args, ranks=1):
     os.makedirs(directory, exist_ok=True)
-    result = subprocess.run([program, "-t", "1"] + args, cwd=directory, capture_output=True,
-                            text=True)
+    command = [program, "-t", "1"] + args
+    env = os.environ
+    if ranks > 1:
+        mpiexec = shutil.which("mpiexec")
+        if not mpiexec:
+            print("FAIL mpiexec not found (Debian's openmpi-bin)")
+            return False
+        command = [mpiexec, "-np", str(ranks), "--oversubscribe"] + command
+        env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    result = subprocess.run(command, cwd=directory, capture_output=True, text=True, env=env)
     if result.returncode != 0:
         print(f"FAIL swiftsph {' '.join(args)} in {directory}:\n{result.stderr}")
         return False
@@ -111,12 +123,15 @@ def main():
     short = ["-P", "TimeIntegration:time_end:0.01"]
     ok = run(program, os.path.join(out, "sedov"),
              ["--scene", "sedov", "-P", "Scene:resolution:16"] + short)
-    mixed = os.path.join(out, "mixed")
-    os.makedirs(mixed, exist_ok=True)
-    write_mixed_ics(os.path.join(mixed, "ics.hdf5"))
-    with open(os.path.join(mixed, "mixed.yml"), "w") as f:
-        f.write(MIXED_PARAMETERS)
-    ok = run(program, mixed, ["--hydro", "--self-gravity", "mixed.yml"]) and ok
+    ok = run(program, os.path.join(out, "sedov-2ranks"),
+             ["--scene", "sedov", "-P", "Scene:resolution:16"] + short, ranks=2) and ok
+    for name, ranks in (("mixed", 1), ("mixed-2ranks", 2)):
+        mixed = os.path.join(out, name)
+        os.makedirs(mixed, exist_ok=True)
+        write_mixed_ics(os.path.join(mixed, "ics.hdf5"))
+        with open(os.path.join(mixed, "mixed.yml"), "w") as f:
+            f.write(MIXED_PARAMETERS)
+        ok = run(program, mixed, ["--hydro", "--self-gravity", "mixed.yml"], ranks) and ok
     ok = run(program, os.path.join(out, "evrard"),
              ["--scene", "evrard", "-P", "Scene:resolution:12"] + short) and ok
     for scene, values in OTHER_SCENES.items():
