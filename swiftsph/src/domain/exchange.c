@@ -460,22 +460,19 @@ static int move(struct domain *d, struct space *s, destinations dest,
     free(gparts);
     return -1;
   }
-  if (to_foreign) {
-    s->foreign_parts = parts;
-    s->foreign_xparts = xparts;
-    s->foreign_gparts = gparts;
-    s->nr_foreign = count;
-    s->nr_foreign_gparts = gcount;
-    return 0;
-  }
-  free(s->parts);
-  free(s->xparts);
-  free(s->gparts);
-  s->parts = parts;
-  s->xparts = xparts;
-  s->gparts = gparts;
-  s->nr_parts = count;
-  s->nr_gparts = gcount;
+  /* the new arrays replace the local ones, or fill the foreign ones
+   * (which the rebuild emptied) */
+  struct part **dst = to_foreign ? &s->foreign_parts : &s->parts;
+  struct xpart **xdst = to_foreign ? &s->foreign_xparts : &s->xparts;
+  struct gpart **gdst = to_foreign ? &s->foreign_gparts : &s->gparts;
+  free(*dst);
+  free(*xdst);
+  free(*gdst);
+  *dst = parts;
+  *xdst = xparts;
+  *gdst = gparts;
+  *(to_foreign ? &s->nr_foreign : &s->nr_parts) = count;
+  *(to_foreign ? &s->nr_foreign_gparts : &s->nr_gparts) = gcount;
   return 0;
 }
 
