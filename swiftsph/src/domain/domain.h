@@ -90,6 +90,8 @@ struct domain {
   /* per top cell: what this step sends or receives (proxy.c) */
   struct domain_buffer *xv, *rho;
   unsigned char *step_sends; /* bits SEND_XV, SEND_RHO (proxy.c) */
+  unsigned char *gparts_here; /* per top cell: its gparts came this step
+                                 (domain_exchange_gparts) */
   int tag_ub;           /* MPI_TAG_UB */
   long long migrated;   /* particles this rank sent to another at the
                            rebuilds after the first (the run's summary) */
@@ -215,6 +217,12 @@ int domain_gravity_needs(const struct engine *e, const struct cell *sink,
  * them.  Before the step's graph is built, which then finds every tree
  * it meets as one process has it. */
 int domain_exchange_gparts(struct engine *e, struct sph_error *err);
+
+/* Whether foreign top cell T's gparts came this step (after
+ * domain_exchange_gparts): local pair tasks meet it. */
+static inline int domain_gparts_here(const struct domain *d, int T) {
+  return d->nr_ranks > 1 && d->gparts_here && d->gparts_here[T];
+}
 
 /* The unpack tasks' functions (rows of task_types.h). */
 struct task_args;

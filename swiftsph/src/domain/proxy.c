@@ -227,5 +227,7 @@ void domain_free_buffers(struct domain *d) {
   free_set(&d->xv, d->nr_owned);
   free_set(&d->rho, d->nr_owned);
   free(d->step_sends);
+  free(d->gparts_here);
   d->step_sends = NULL;
+  d->gparts_here = NULL;
 }

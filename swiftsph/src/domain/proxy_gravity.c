@@ -134,6 +134,10 @@ static int add_sends(struct engine *e, struct cell *T) {
 int domain_exchange_gparts(struct engine *e, struct sph_error *err) {
   struct space *s = &e->space;
   if (e->dom.nr_ranks == 1) return 0;
+  struct domain *d = &e->dom;
+  if (!d->gparts_here) d->gparts_here = malloc((size_t)s->nr_top);
+  if (!d->gparts_here) return sph_fail(err, "out of memory for the gparts' messages");
+  memset(d->gparts_here, 0, (size_t)s->nr_top);
   qsched_reset(e->sched);
   e->graph.count = 0;
   int rc = 0;
@@ -143,10 +147,9 @@ int domain_exchange_gparts(struct engine *e, struct sph_error *err) {
       rc = T->grav.count ? add_sends(e, T) : 0;
       continue;
     }
-    int needed = 0;
-    for (int l = 0; l < s->nr_top && !needed; l++)
-      needed = s->top[l].local && domain_gravity_needs(e, &s->top[l], T);
-    if (needed) rc = add_receive(e, T);
+    for (int l = 0; l < s->nr_top && !d->gparts_here[c]; l++)
+      d->gparts_here[c] = s->top[l].local && domain_gravity_needs(e, &s->top[l], T);
+    if (d->gparts_here[c]) rc = add_receive(e, T);
   }
   if (rc) return sph_fail(err, "out of memory for the gparts' messages");
   rc = qsched_run(e->sched, e->nr_threads, runner_run_task, e);

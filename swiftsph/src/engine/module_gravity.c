@@ -54,13 +54,6 @@ static int prepare_cells(struct engine *e, struct sph_error *err) {
 
 static void release_cells(struct engine *e) { gravity_tensors_free(&e->space); }
 
-/* Whether T's gravity may be active: a foreign top cell's progeny hold
- * the step ends of the gparts last received (see cell.h's
- * cell_may_be_active_hydro). */
-static int may_be_active(const struct engine *e, const struct cell *c) {
-  return cell_is_active_gravity(c->top->local ? c : c->top, e->ti_current);
-}
-
 static int any_active(const struct engine *e) {
   for (int t = 0; t < e->space.nr_top; t++)
     if (cell_is_active_gravity(&e->space.top[t], e->ti_current)) return 1;
@@ -74,12 +67,10 @@ static void mark_touched(const struct engine *e, char *touched) {
   const struct space *s = &e->space;
   for (int t = 0; t < s->nr_top; t++) {
     const struct cell *T = &s->top[t];
-    if (T->local) {
+    if (T->local)
       touched[t] |= T->grav.count > 0;
-      continue;
-    }
-    for (int l = 0; l < s->nr_top && !touched[t]; l++)
-      touched[t] = s->top[l].local && domain_gravity_needs(e, &s->top[l], T);
+    else
+      touched[t] |= domain_gparts_here(&e->dom, t);
   }
 }
 
@@ -109,7 +100,7 @@ static int add_resources(struct engine *e, struct cell *T, int owner) {
 }
 
 static int active(const struct engine *e, const struct cell *c) {
-  return c->grav.count && may_be_active(e, c);
+  return c->grav.count && cell_may_be_active_gravity(c, e->ti_current);
 }
 
 /* The drift a gravity task on top cell T waits for: none for a foreign
@@ -193,14 +184,14 @@ static int add_cell_tasks(struct engine *e, struct cell *T, int touched,
           graph_depend(e, g->t_long_range, g->t_down));
 }
 
-/* The self and pair tasks of the step: those with a local top cell. */
+/* The self and pair tasks of the step: the selfs of the local top cells,
+ * the pairs with a local active cell (add_pairs). */
 static int add_interactions(struct engine *e) {
   struct space *s = &e->space;
   for (int i = 0; i < s->nr_top; i++) {
     if (s->top[i].local && add_selfs(e, &s->top[i])) return -1;
     for (int j = i + 1; j < s->nr_top; j++)
-      if ((s->top[i].local || s->top[j].local) && add_pairs(e, &s->top[i], &s->top[j]))
-        return -1;
+      if (add_pairs(e, &s->top[i], &s->top[j])) return -1;
   }
   return 0;
 }

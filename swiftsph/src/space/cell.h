@@ -100,7 +100,8 @@ static inline int cell_is_active_gravity(const struct cell *c,
   return c->grav.ti_end_min == now;
 }
 
-/* Whether c may have active gas when a step's graph is built.  A local
+/* Whether c may have active gas (or gparts) when a step's graph is
+ * built.  A local
  * cell knows; the cells below a foreign top cell hold the step ends of the
  * particles last received, which may be old, so they follow their top
  * cell's, which the ranks share every step: a task too many finds no
@@ -108,6 +109,10 @@ static inline int cell_is_active_gravity(const struct cell *c,
 static inline int cell_may_be_active_hydro(const struct cell *c,
                                            integertime_t now) {
   return cell_is_active_hydro(c->top->local ? c : c->top, now);
+}
+static inline int cell_may_be_active_gravity(const struct cell *c,
+                                             integertime_t now) {
+  return cell_is_active_gravity(c->top->local ? c : c->top, now);
 }
 
 /* The sorted entries of direction sid (which must be in c->sort_mask). */
