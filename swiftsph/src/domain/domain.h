@@ -4,15 +4,18 @@
  * The top grid is the same on every rank; each top cell belongs to one
  * rank (owner[]), chosen by partition.c (METIS on the cell graph, or a grid
  * of blocks).  A rank holds the particles of its own cells in the space's
- * arrays and, in a second pair of arrays, copies of the particles of the
- * foreign cells next to its own (the proxies): every hydro interaction of
- * a local particle then finds its neighbours on the rank.  At each rebuild
- * (exchange.c) particles that left a rank's cells move to their new owner
- * and the proxies are copied afresh; during a step (proxy.c) send and
- * receive tasks of the step's graph refresh the proxies: their particles
- * after the owner's drift, and the densities of the active ones after the
- * owner's ghost.  Apart from the rebuild, the only collectives are the
- * reductions at the ends of a step (domain_reduce_step).
+ * arrays and, in a second set of arrays, copies of the particles of the
+ * foreign cells its tasks may meet (the proxies: hydro's neighbours, and
+ * gravity's cells within reach): every interaction of a local particle
+ * then finds its partners on the rank.  At each rebuild (exchange.c)
+ * particles that left a rank's cells move to their new owner and the
+ * proxies are copied afresh; during a step (proxy.c) send and receive
+ * tasks of the step's graph refresh the gas of the proxies - after the
+ * owner's drift, and the densities of the active ones after its ghost -
+ * and before the step's graph (proxy_gravity.c) the top multipoles of all
+ * cells and the gparts of the proxies that gravity's pairs meet arrive.
+ * Apart from the rebuild and those, the only collectives are the
+ * reductions at the ends of a step (engine.c) and the mesh's density.
  *
  * On one rank (or a program that never called MPI_Init, as the unit tests)
  * every function here does nothing or returns its input: nr_ranks == 1. */
